@@ -107,7 +107,8 @@ class IKProblem:
         pos = arm.fk(q)
         diff = pos - self.target
         target_res = math.sqrt(float(diff @ diff))
-        pitch_res = abs(float(q[1]) + float(q[2]) + float(q[3]))
+        qs = q.tolist()
+        pitch_res = abs(qs[1] + qs[2] + qs[3])
         load_res = math.nan
         if self.leader_ee is not None:
             to_leader = self.leader_ee - pos
@@ -136,7 +137,8 @@ def _finite_vector(name: str, value: np.ndarray, size: int) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
     if arr.shape != (size,):
         raise IKError(f"{name} must have shape ({size},), got {arr.shape}")
-    # one reduction instead of isfinite + all: NaN and inf propagate into the sum
-    if not math.isfinite(float(arr.sum())) and not np.all(np.isfinite(arr)):
+    # one dot product instead of isfinite + all: NaN and inf propagate into it (an overflow to
+    # inf of huge finite entries falls through to the full check)
+    if not math.isfinite(float(arr @ arr)) and not np.all(np.isfinite(arr)):
         raise IKError(f"{name} must be finite, got {arr}")
     return arr

@@ -95,6 +95,7 @@ class ProxsuiteSQP(IKSolverBase):
         self._qp_iter = int(check_in_range("qp_max_iterations", qp_max_iterations, 1, 1_000_000))
         self._eye = np.eye(4)
         self._hess = np.zeros((4, 4))
+        self._hess_diag = self._hess.reshape(-1)[::5]  # a view: adds to the diagonal in place
         self._a = {1: _PITCH_ROW.reshape(1, 4).copy(), 2: np.vstack([_PITCH_ROW, np.zeros(4)])}
         self._b = {1: np.zeros(1), 2: np.zeros(2)}
         # one QP per problem kind, created here and only updated while solving
@@ -108,7 +109,8 @@ class ProxsuiteSQP(IKSolverBase):
         arm = self.arm
         follower = problem.is_follower
         n_eq = 2 if follower else 1
-        a, b, hess = self._a[n_eq], self._b[n_eq], self._hess
+        a, b, hess, hess_diag = self._a[n_eq], self._b[n_eq], self._hess, self._hess_diag
+        length_row = a[1] if follower else None
         qp, res = self._qps[n_eq], self._results[n_eq]
         target, lo, hi = problem.target, problem.box_lower, problem.box_upper
         leader, length = problem.leader_ee, problem.load_length_m
@@ -121,22 +123,34 @@ class ProxsuiteSQP(IKSolverBase):
         pos, jac = arm.fk_jacobian(q)
         err = pos - target
         err2 = float(err @ err)
-        pitch = float(q[1]) + float(q[2]) + float(q[3])
-        gap = _norm(leader - pos) - length if follower else 0.0
+        qs = q.tolist()
+        pitch = qs[1] + qs[2] + qs[3]
+        if follower:
+            to_leader = leader - pos
+            dist = math.sqrt(float(to_leader @ to_leader))
+            gap = dist - length
+        else:
+            gap = 0.0
         mu = 1.0
         step_tol = self.step_tolerance_rad
         last_step = 0.0
         iterations = 0
         while iterations < self.max_iterations:
             iterations += 1
-            np.dot(jac.T, jac, out=hess)
+            jac_t = jac.T
+            np.dot(jac_t, jac, out=hess)
             # Levenberg-Marquardt damping grown with the squared residual (Sugihara 2011)
-            hess.flat[::5] += damping + residual_damping * err2
-            grad = jac.T @ err
+            hess_diag += damping + residual_damping * err2
+            grad = jac_t @ err
             b[0] = -pitch
             l_box, u_box = lo - q, hi - q
             if follower:
-                a[1] = self._length_gradient(leader, pos, jac)
+                # d/dq ||leader - fk(q)|| = -(leader - fk)^T J / ||leader - fk||
+                if dist > 1e-12:
+                    np.dot(to_leader, jac, out=length_row)
+                    length_row *= -1.0 / dist
+                else:
+                    length_row[:] = -jac[0]
                 b[1] = -gap
                 qp.update(H=hess, g=grad, A=a, b=b, l_box=l_box, u_box=u_box)
             else:
@@ -165,8 +179,12 @@ class ProxsuiteSQP(IKSolverBase):
                 pos, jac = arm.fk_jacobian(q_new)
                 err = pos - target
                 err2 = float(err @ err)
-                pitch = float(q_new[1]) + float(q_new[2]) + float(q_new[3])
-                gap = _norm(leader - pos) - length if follower else 0.0
+                qs = q_new.tolist()
+                pitch = qs[1] + qs[2] + qs[3]
+                if follower:
+                    to_leader = leader - pos
+                    dist = math.sqrt(float(to_leader @ to_leader))
+                    gap = dist - length
                 violation_new = (abs(pitch) if abs(pitch) > pitch_floor else 0.0) + (
                     abs(gap) if abs(gap) > length_floor else 0.0
                 )
@@ -212,15 +230,6 @@ class ProxsuiteSQP(IKSolverBase):
         qp.solve()
         return res.x if res.info.status == _SOLVED else dq_restore
 
-    @staticmethod
-    def _length_gradient(leader: np.ndarray, pos: np.ndarray, jac: np.ndarray) -> np.ndarray:
-        """d/dq ||leader - fk(q)|| = -(leader - fk)^T J / ||leader - fk||."""
-        diff = leader - pos
-        dist = _norm(diff)
-        if dist < 1e-12:
-            return -jac[0]
-        return -(diff @ jac) / dist
-
     def _new_qp(self, n_eq: int, a: np.ndarray | None) -> proxqp.dense.QP:
         qp = proxqp.dense.QP(4, n_eq, 0, True)
         qp.settings.eps_abs = self._qp_eps
@@ -236,7 +245,3 @@ class ProxsuiteSQP(IKSolverBase):
         ones = np.ones(4)
         qp.init(self._eye, np.zeros(4), a, b, None, None, None, -ones, ones)
         return qp
-
-
-def _norm(v: np.ndarray) -> float:
-    return math.sqrt(float(v @ v))

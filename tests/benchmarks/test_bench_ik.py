@@ -1,73 +1,23 @@
 """Benchmarks of leader and follower IK: ProxsuiteSQP against the SLSQP reference on the same problems.
 
-Each benchmark round is one solve, cycling through a fixed problem set, so the reported median is
-the median time per solve. Residuals over the set go into ``extra_info``. Two sets:
-
-- ``track``: what the harness solves each period: the leader's target moves 2 cm per step along a
-  wavy path inside the reach disc at z = 0.2 m, q_prev is the previous solution; the follower's
-  anchor (the leader's ee) sits 0.65 m away with a few mm of disagreement to absorb.
-- ``random``: reachable horizontal-gripper configurations anywhere in the joint range, q_prev up to
-  half the rate box away.
+Each benchmark round is one solve, cycling through a fixed problem set (`bench.ik_benchmark.problems`:
+``track``, what the harness solves each period, and ``random``, reachable configurations anywhere in
+the joint range), so the reported median is the median time per solve. Residuals over the set go
+into ``extra_info``. The speed-up against SLSQP is printed by ``python -m bench.ik_benchmark``, which
+alternates the two solvers in one run; its short form runs here too.
 
 Run ``pytest tests/benchmarks/test_bench_ik.py --benchmark-only -s`` to see the table.
 """
 
 import functools
 import itertools
-import math
 
 import numpy as np
 import pytest
 
-from methods.ik.arm_model import ArmModel
-from methods.ik.planar_arm import PlanarArm
+from bench.ik_benchmark import Comparison, arm, compare, markdown, problems
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
-from methods.ik.reach_disc import reach_disc
 from methods.ik.slsqp_ik import SlsqpIK
-from sims.assets import urdf_path
-
-DT_S = 0.08
-LOAD_M = 0.65
-N_PROBLEMS = 60
-
-
-@functools.cache
-def arm() -> ArmModel:
-    return ArmModel.from_urdf(urdf_path())
-
-
-@functools.cache
-def problems(kind: str) -> tuple[list, list]:
-    """(leader problems, follower problems); each a list of argument tuples for solve_*."""
-    a = arm()
-    rng = np.random.default_rng(12)
-    leaders, followers = [], []
-    if kind == "track":
-        disc = reach_disc(a, 0.2)
-        centre = np.array([*disc.center_base_xy, 0.2])
-        q = PlanarArm.from_arm(a).solve_point(centre)[0]
-        solver = ProxsuiteSQP(a)
-        for k in range(N_PROBLEMS):
-            s = 0.02 * k  # 2 cm per period along the path
-            target = centre + np.array([0.05 * math.sin(s / 0.07), 0.06 * math.sin(s / 0.11), 0.0])
-            leaders.append((target, q.copy(), DT_S))
-            lateral = np.array([0.0, LOAD_M, 0.0]) + rng.normal(scale=0.003, size=3)
-            followers.append((target + rng.normal(scale=0.002, size=3), target + lateral, LOAD_M, q.copy(), DT_S))
-            q = solver.solve_leader(target, q, DT_S).q
-    else:
-        while len(leaders) < N_PROBLEMS:
-            q_true = rng.uniform(a.lower, a.upper)
-            q_true[3] = -(q_true[1] + q_true[2])
-            if not a.within_limits(q_true):
-                continue
-            q_prev = np.clip(q_true + rng.uniform(-0.5, 0.5, 4) * a.velocity_limit * DT_S, a.lower, a.upper)
-            p = a.fk(q_true)
-            d = rng.normal(size=3)
-            leaders.append((p, q_prev, DT_S))
-            followers.append(
-                (p + rng.normal(scale=0.003, size=3), p + LOAD_M * d / np.linalg.norm(d), LOAD_M, q_prev, DT_S)
-            )
-    return leaders, followers
 
 
 @functools.cache
@@ -125,3 +75,14 @@ def test_proxsuite_residuals_match_slsqp(kind):
             else:
                 assert p.load_length_residual_m <= 1e-6
                 assert p.target_residual_m <= s.target_residual_m + 1e-6 or kind == "random"
+
+
+def test_ik_benchmark_script_short_form():
+    """The ratio script runs (one pass) and reports what the README quotes; the ratio is not asserted."""
+    row = compare("track", "follower", rounds=1)
+    assert isinstance(row, Comparison) and row.problems == len(problems("track")[1])
+    assert row.feasible == (row.problems, row.problems)
+    assert row.proxsuite_us > 0.0 and row.slsqp_us > 0.0
+    assert row.load_residual_max_m[0] <= 1e-6 and row.target_equal_or_better
+    table = markdown([row])
+    assert "| track | follower |" in table and f"{row.speedup:.1f}x" in table
