@@ -50,9 +50,8 @@ LOAD_M = 0.65
 N_PROBLEMS = 60
 KINDS = ("track", "random")
 ROLES = ("leader", "follower")
-#: Target residuals closer than this count as equal: both solvers stop at their tolerances, which
-#: leave the follower's optimum a few nm apart (its load-length residual is ~1e-8 m) [m].
-RESIDUAL_FLOOR_M = 1e-8
+#: Target residuals closer than this count as equal: both solvers are then at round-off [m].
+RESIDUAL_FLOOR_M = 1e-9
 
 
 @functools.cache

@@ -47,7 +47,9 @@ class ProxsuiteSQP(IKSolverBase):
     A solve stops once the equalities hold to a tenth of their tolerances and either the
     leader is within 1e-9 m of its target, or the estimated distance to the solution (from
     the contraction of successive steps) is below ``step_tolerance_rad``. Feasibility is then
-    judged by `IKProblem.result`, the same rules as for `SlsqpIK`.
+    judged by `IKProblem.result`, the same rules as for `SlsqpIK`. The follower's final iterate
+    is first projected onto the two linearised equalities (`_onto_equalities`), which takes its
+    load-length residual from the last linearisation's ~1e-8 m to round-off.
 
     Args:
         arm: Arm model (kinematics and limits).
@@ -204,7 +206,35 @@ class ProxsuiteSQP(IKSolverBase):
                 if (tiny or remaining <= step_tol) and (follower or err2 > 0.25 * err2_old):
                     break
             last_step = alpha * step
+        if follower and dist > 1e-12 and abs(gap) <= length_ok and abs(pitch) <= pitch_ok:
+            # converged: only the last linearisation's round-off is left in the equalities
+            q = self._onto_equalities(q, pitch, gap, -(to_leader @ jac) / dist, lo, hi)
         return problem.result(arm, q, self.tolerances, iterations, time.perf_counter() - start)
+
+    @staticmethod
+    def _onto_equalities(
+        q: np.ndarray, pitch: float, gap: float, length_row: np.ndarray, lo: np.ndarray, hi: np.ndarray
+    ) -> np.ndarray:
+        """A closing Newton projection of the follower's iterate onto both linearised equalities.
+
+        The SQP stops with the load-length gap of its last linearisation, ~1e-8 m; the
+        minimum-norm step dq = A^T (A A^T)^-1 (-[pitch, gap]), A = [[0 1 1 1], grad_c], takes it
+        to round-off at the cost of a 2x2 solve, moving q by about as many rad (a second-order
+        correction, as SQP codes make before accepting a point). Skipped if it would leave the box.
+        """
+        g = length_row.tolist()
+        pg = g[1] + g[2] + g[3]
+        gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3]
+        det = 3.0 * gg - pg * pg
+        if det <= 1e-12 * gg:
+            return q
+        u = (-gg * pitch + pg * gap) / det
+        w = (-3.0 * gap + pg * pitch) / det
+        q_new = q + w * length_row
+        q_new[1:] += u
+        if (q_new < lo).any() or (q_new > hi).any():
+            return q
+        return q_new
 
     def _relaxed_step(
         self,

@@ -15,7 +15,7 @@ import itertools
 import numpy as np
 import pytest
 
-from bench.ik_benchmark import Comparison, arm, compare, markdown, problems
+from bench.ik_benchmark import RESIDUAL_FLOOR_M, Comparison, arm, compare, markdown, problems
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
 from methods.ik.slsqp_ik import SlsqpIK
 
@@ -73,8 +73,9 @@ def test_proxsuite_residuals_match_slsqp(kind):
             if role == "leader":
                 assert p.target_residual_m <= max(s.target_residual_m, 1e-9)
             else:
-                assert p.load_length_residual_m <= 1e-6
-                assert p.target_residual_m <= s.target_residual_m + 1e-6 or kind == "random"
+                # the closing projection takes the load length to round-off, as SLSQP does
+                assert p.load_length_residual_m <= 1e-12
+                assert p.target_residual_m <= s.target_residual_m + RESIDUAL_FLOOR_M
 
 
 def test_ik_benchmark_script_short_form():
@@ -83,6 +84,6 @@ def test_ik_benchmark_script_short_form():
     assert isinstance(row, Comparison) and row.problems == len(problems("track")[1])
     assert row.feasible == (row.problems, row.problems)
     assert row.proxsuite_us > 0.0 and row.slsqp_us > 0.0
-    assert row.load_residual_max_m[0] <= 1e-6 and row.target_equal_or_better
+    assert row.load_residual_max_m[0] <= 1e-12 and row.target_equal_or_better
     table = markdown([row])
     assert "| track | follower |" in table and f"{row.speedup:.1f}x" in table
