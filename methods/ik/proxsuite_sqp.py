@@ -217,10 +217,11 @@ class ProxsuiteSQP(IKSolverBase):
     ) -> np.ndarray:
         """A closing Newton projection of the follower's iterate onto both linearised equalities.
 
-        The SQP stops with the load-length gap of its last linearisation, ~1e-8 m; the
+        The SQP stops with the load-length gap its last linearisation left, ~1e-8 m; the
         minimum-norm step dq = A^T (A A^T)^-1 (-[pitch, gap]), A = [[0 1 1 1], grad_c], takes it
-        to round-off at the cost of a 2x2 solve, moving q by about as many rad (a second-order
-        correction, as SQP codes make before accepting a point). Skipped if it would leave the box.
+        to round-off at the cost of a 2x2 solve. The step is of the gap's size (~1e-8 rad), so
+        the objective moves by far less than the solvers' agreement. Skipped if it would leave
+        the box.
         """
         g = length_row.tolist()
         pg = g[1] + g[2] + g[3]
