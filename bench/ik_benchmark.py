@@ -96,6 +96,11 @@ def problems(kind: str) -> tuple[list[tuple], list[tuple]]:
     return leaders, followers
 
 
+def role_problems(kind: str, role: str) -> list[tuple]:
+    """The argument tuples of set ``kind`` for ``role`` ("leader" or "follower")."""
+    return problems(kind)[0 if role == "leader" else 1]
+
+
 def solve_function(solver: ProxsuiteSQP | SlsqpIK, role: str) -> Callable[..., IKResult]:
     """The solver's entry point for ``role`` ("leader" or "follower")."""
     return solver.solve_leader if role == "leader" else solver.solve_follower
@@ -123,7 +128,7 @@ class Comparison:
 
 def compare(kind: str, role: str, rounds: int) -> Comparison:
     """Time both solvers on set ``kind`` for ``role`` in ``rounds`` alternating passes each."""
-    args = problems(kind)[0 if role == "leader" else 1]
+    args = role_problems(kind, role)
     fast = solve_function(ProxsuiteSQP(arm()), role)
     ref = solve_function(SlsqpIK(arm()), role)
     fast_results = [fast(*x) for x in args]

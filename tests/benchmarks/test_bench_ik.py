@@ -15,7 +15,16 @@ import itertools
 import numpy as np
 import pytest
 
-from bench.ik_benchmark import RESIDUAL_FLOOR_M, Comparison, arm, compare, markdown, problems
+from bench.ik_benchmark import (
+    RESIDUAL_FLOOR_M,
+    Comparison,
+    arm,
+    compare,
+    markdown,
+    problems,
+    role_problems,
+    solve_function,
+)
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
 from methods.ik.slsqp_ik import SlsqpIK
 
@@ -42,10 +51,8 @@ def _summary(results) -> dict:
 @pytest.mark.parametrize("role", ["leader", "follower"])
 @pytest.mark.parametrize("name", ["proxsuite", "slsqp"])
 def test_bench_ik(benchmark, name, role, kind):
-    leader_set, follower_set = problems(kind)
-    args = leader_set if role == "leader" else follower_set
-    sol = solver(name)
-    solve = sol.solve_leader if role == "leader" else sol.solve_follower
+    args = role_problems(kind, role)
+    solve = solve_function(solver(name), role)
     results = [solve(*x) for x in args]
     summary = _summary(results)
     benchmark.extra_info.update(summary)
@@ -63,10 +70,8 @@ def test_bench_ik(benchmark, name, role, kind):
 def test_proxsuite_residuals_match_slsqp(kind):
     """Not a timing: on the benchmark sets the SQP is at least as accurate as the reference."""
     for role in ("leader", "follower"):
-        args = problems(kind)[0 if role == "leader" else 1]
-        for x in args:
-            solve_p = solver("proxsuite").solve_leader if role == "leader" else solver("proxsuite").solve_follower
-            solve_s = solver("slsqp").solve_leader if role == "leader" else solver("slsqp").solve_follower
+        solve_p, solve_s = solve_function(solver("proxsuite"), role), solve_function(solver("slsqp"), role)
+        for x in role_problems(kind, role):
             p, s = solve_p(*x), solve_s(*x)
             if not (p.feasible and s.feasible):
                 continue
