@@ -108,3 +108,43 @@ def test_leader_residual_moves_the_anchor(arm):
     if res.follower.feasible:
         follower_ee = arm.ee_world(follower_pose, res.follower.q)
         assert abs(np.linalg.norm(follower_ee - res.leader_ee_world) - LOAD_M) <= 1e-6
+
+
+def _at_box_bound(arm, q, q_prev, tol_rad=1e-7):
+    """Whether a joint of ``q`` sits on its limit or on the rate box around ``q_prev``."""
+    reach = arm.velocity_limit * DT_S
+    lower, upper = np.maximum(arm.lower, q_prev - reach), np.minimum(arm.upper, q_prev + reach)
+    return bool((q - lower < tol_rad).any() or (upper - q < tol_rad).any())
+
+
+@pytest.mark.parametrize("solver_cls", [ProxsuiteSQP, SlsqpIK])
+def test_follower_miss_is_the_same_whichever_robot_leads(arm, solver_cls):
+    """Why role exchange cannot lower the follower's error while both arms reach their points.
+
+    A leader that reaches its desired point d_L puts the rod's anchor there; the follower's best
+    point is then d_F projected onto the sphere of radius l around d_L, whose distance to d_F is
+    | ||d_L - d_F|| - l |: symmetric in the two robots. Swapping the roles swaps nothing else.
+    It changes the outcome only where an arm cannot get there: a leader short of its point, or a
+    follower stopped by a joint limit or its rate box (about 2% of these scenes).
+    """
+    lf = LeaderFollowerIK(solver_cls(arm))
+    rng = np.random.default_rng(5)
+    compared = 0
+    for _ in range(60):
+        scene = _scene(rng, arm)
+        if scene is None:
+            continue
+        pose_1, pose_2, q_1, q_2, p_1, p_2 = scene
+        d_1, d_2 = p_1 + rng.normal(scale=0.003, size=3), p_2 + rng.normal(scale=0.003, size=3)
+        expected = abs(np.linalg.norm(d_1 - d_2) - LOAD_M)
+        one_leads = lf.solve(pose_1, pose_2, d_1, d_2, q_1, q_2, DT_S, LOAD_M)
+        two_leads = lf.solve(pose_2, pose_1, d_2, d_1, q_2, q_1, DT_S, LOAD_M)
+        if not (one_leads.feasible and two_leads.feasible):
+            continue  # a point out of reach: there the role can matter
+        if _at_box_bound(arm, one_leads.follower.q, q_2) or _at_box_bound(arm, two_leads.follower.q, q_1):
+            continue  # so it can where a follower's bound is active
+        compared += 1
+        assert one_leads.leader.target_residual_m <= 1e-6 and two_leads.leader.target_residual_m <= 1e-6
+        assert one_leads.follower.target_residual_m == pytest.approx(expected, abs=2e-6)
+        assert two_leads.follower.target_residual_m == pytest.approx(expected, abs=2e-6)
+    assert compared >= 30
