@@ -40,7 +40,8 @@ def run(cfg: DictConfig) -> float:
     else:  # a sweep prints one line per trial and a table at the end instead (bench/sweep_callback.py)
         sync = "" if cfg.method.name == "mpc" else f" / {choices.get('sync')}"  # SLQ MPC has no sync policy
         title = f"{choices.get('method')}{sync} / {choices.get('sim')} on {choices.get('scenario')}"
-        print(format_summary(metrics, f"{title}, seed {cfg.seed}  ->  {run_dir}"), flush=True)
+        leader = None if cfg.method.name == "mpc" else str(cfg.leader)
+        print(format_summary(metrics, f"{title}, seed {cfg.seed}  ->  {run_dir}", leader), flush=True)
     if cfg.sim.name == "hardware" and not metrics.get("reached_goal"):
         print(f"error: hardware trial ended: {metrics.get('failure')}", file=sys.stderr)
         if hc.mode != RunMode.MULTIRUN:
@@ -65,10 +66,12 @@ def main() -> None:
     if not any(a in ("--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c", "--shell-completion")
                or a.startswith("--cfg") for a in argv):
         try:
-            check_command_line(argv)
+            warnings = check_command_line(argv)
         except ConfigError as exc:
             print(f"error: {exc}", file=sys.stderr)
             sys.exit(EXIT_BAD_INPUT)
+        for warning in warnings:
+            print(f"warning: {warning}", file=sys.stderr)
     register_schemas()
     run()
 

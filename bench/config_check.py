@@ -71,15 +71,48 @@ def sweep_points(overrides: Sequence[str]) -> list[list[str]]:
     return points
 
 
-def check_command_line(argv: Sequence[str]) -> None:
-    """Compose and build every point of the command line's sweep; raise `ConfigError` on the first bad one."""
+def check_command_line(argv: Sequence[str]) -> list[str]:
+    """Compose and build every point of the command line's sweep; raise `ConfigError` on the first bad one.
+
+    Also rejects what Hydra would accept but the harness cannot use: a sweep without ``-m``, and a
+    key added with ``+`` that is not a config group (the harness reads no such key).
+
+    Returns:
+        Warnings (one line each) about choices that will have no effect.
+    """
     from bench.config_schema import register_schemas
     from bench.trial import Trial
 
     register_schemas()
-    for point in sweep_points(config_overrides(argv)):
+    overrides = config_overrides(argv)
+    multirun = any(a in ("-m", "--multirun") for a in argv)
+    _check_override_kinds(overrides, multirun)
+    sims = set()
+    for point in sweep_points(overrides):
         cfg = compose_config(point)
         Trial(OmegaConf.to_container(cfg, resolve=True))
+        sims.add(cfg.sim.name)
+    warnings = []
+    hardware = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] == "hardware"]
+    if hardware and "hardware" not in sims:
+        warnings.append(f"{hardware[0]} has no effect without sim=hardware (this runs sim={', '.join(sorted(sims))})")
+    return warnings
+
+
+def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
+    """A sweep needs ``-m``; ``+key=value`` must add a config group, not a key nobody reads."""
+    parser = OverridesParser.create()
+    try:
+        parsed = parser.parse_overrides(list(overrides))
+    except HydraException as exc:
+        raise ConfigError("command line", _first_line(str(exc))) from None
+    for ov in parsed:
+        key = ov.get_key_element()
+        if ov.is_sweep_override() and not multirun:
+            raise ConfigError(key, f"is a sweep ({ov.input_line}); run it with -m (--multirun), or give one value")
+        if ov.is_add() and not (CONF_DIR / ov.key_or_group).is_dir():
+            why = "is not a key of the config ('+' adds it, but nothing reads it); see `python -m bench --cfg job`"
+            raise ConfigError(ov.key_or_group, why)
 
 
 def compose_config(overrides: Sequence[str]):

@@ -18,17 +18,27 @@ SUMMARY_ROWS = (
     ("ik_failures", "IK failures", None, ""),
     ("ik_leader_time_median_s", "leader IK median", 1e6, "us"),
     ("ik_follower_time_median_s", "follower IK median", 1e6, "us"),
-    ("rod_force_max_n", "max rod force", 1.0, "N"),
+    ("role_switches", "leader role switches", None, ""),
+    ("rod_tension_max_n", "max force along the rod", 1.0, "N"),
+    ("rod_force_max_n", "max force at a fixture", 1.0, "N"),
     ("wall_time_s", "wall time", 1.0, "s"),
 )
 
 
-def format_summary(metrics: Mapping[str, Any], title: str = "") -> str:
-    """Two aligned columns of the headline metrics (absent ones are skipped)."""
+def format_summary(metrics: Mapping[str, Any], title: str = "", leader: str | None = None) -> str:
+    """Two aligned columns of the headline metrics (absent ones are skipped).
+
+    Args:
+        metrics: A trial's ``metrics.json``.
+        title: First line.
+        leader: The ``leader`` setting; role switches are shown only for ``"auto"``.
+    """
     lines = [title] if title else []
     for key, label, scale, unit in SUMMARY_ROWS:
-        if key not in metrics:
+        if key not in metrics or (key == "role_switches" and leader != "auto"):
             continue
+        if key == "duration_s" and metrics.get("reached_goal") is False:
+            label = "ended after"
         value = metrics[key]
         if isinstance(value, float) and value != value:  # NaN: not measured by this method
             continue

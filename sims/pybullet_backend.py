@@ -316,8 +316,8 @@ class PybulletBackend:
         if self._recorder is not None and self._steps % cfg.render_every == 0:
             s = reading.signals
             caption = (
-                f"t = {reading.time_s:6.2f} s   rod force {s['rod_force_robot1_n']:5.2f} / "
-                f"{s['rod_force_robot2_n']:5.2f} N   l = {1000 * s['load_length_measured_m']:6.1f} mm"
+                f"t = {reading.time_s:6.2f} s   l = {1000 * s['load_length_measured_m']:6.1f} mm\n"
+                f"fixture force: robot1 {s['rod_force_robot1_n']:4.2f} N, robot2 {s['rod_force_robot2_n']:4.2f} N"
             )
             if reading.failure:
                 caption += "   " + reading.failure

@@ -23,7 +23,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch, Polygon  # noqa: E402
-from matplotlib.ticker import LogLocator  # noqa: E402
+from matplotlib.ticker import LogLocator, MaxNLocator  # noqa: E402
 
 from bench.report.run_data import RunData  # noqa: E402
 
@@ -43,6 +43,8 @@ _STOP_GREY = "0.88"
 ROBOTS = ("robot1", "robot2")
 ROBOT_COLOURS = {"robot1": "#1f77b4", "robot2": "#ff7f0e"}
 JOINT_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a")
+#: One colour per run or group, in report order (PNG, RRT-sampling, SLQ MPC, ...).
+METHOD_COLOURS = ("#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf")
 _STYLE = {
     "font.size": 8,
     "axes.titlesize": 8,
@@ -232,7 +234,8 @@ def tracking_error_figure(runs: Sequence[RunData]) -> Figure:
         ax.set_ylabel("error [mm]")
         leader = _leader(s)
         _title(ax, f"{run.label}: " + ("no leader" if leader == "none" else f"leader {leader}"))
-    axes[0, 0].set_ylim(0.0, 1.05 * top if top > 0 else 1.0)
+    top = top if top > 0 else 1.0
+    axes[0, 0].set_ylim(-0.03 * top, 1.05 * top)  # a zero error (an exact leader) stays visible above the axis
     _robot_legend(fig)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
@@ -252,6 +255,7 @@ def velocity_figure(runs: Sequence[RunData]) -> Figure:
     _robot_legend(fig, fixed_layout=True)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     return fig
 
 
@@ -288,12 +292,15 @@ def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]])
     labels = [g[0] for g in groups]
     for ax, index, title in ((axes[0], 1, r"max $|\Delta l|$ [mm]"), (axes[1], 2, r"RMS $\Delta l$ [mm]")):
         data = [1e3 * np.asarray(g[index], dtype=float) for g in groups]
-        ax.boxplot(data, orientation="horizontal", widths=0.6, showfliers=True,
-                   medianprops={"color": "k"}, flierprops={"markersize": 3})
+        boxed = [i for i, values in enumerate(data) if len(values) >= 2]  # a box needs a spread
+        if boxed:
+            ax.boxplot([data[i] for i in boxed], positions=[i + 1 for i in boxed], orientation="horizontal",
+                       widths=0.6, showfliers=False, medianprops={"color": "k"})
         rng = np.random.default_rng(0)
         for i, values in enumerate(data):
             jitter = rng.uniform(-0.12, 0.12, len(values))
-            ax.plot(values, np.full(len(values), i + 1) + jitter, "o", ms=2.5, color="#2ca02c", alpha=0.7)
+            colour = METHOD_COLOURS[i % len(METHOD_COLOURS)]
+            ax.plot(values, np.full(len(values), i + 1) + jitter, "o", ms=2.5, color=colour, alpha=0.7, zorder=3)
         ax.set_xlabel(title)
         values = np.concatenate([v for v in data if len(v)]) if any(len(v) for v in data) else np.ones(1)
         if np.all(values > 0) and values.max() / values.min() > 1e3:
@@ -329,10 +336,9 @@ def paths_figure(runs: Sequence[RunData], world: dict | None) -> Figure:
             ax.plot(w[:, 0], w[:, 1], color="k", ls=(0, (1, 1.5)), lw=0.8, zorder=5)
         handles.append(Line2D([], [], color="k", ls=(0, (1, 1.5)), lw=0.8))
         labels.append("desired $T_a$")
-    method_colours = ("#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf")
     for k, run in enumerate(runs):
         s = run.series
-        colour = method_colours[k % len(method_colours)]
+        colour = METHOD_COLOURS[k % len(METHOD_COLOURS)]
         width = 1.0 + 0.7 * (len(runs) - 1 - k)  # earlier runs wider, so overlapping paths stay visible
         for robot in ROBOTS:
             ax.plot(s[f"{robot}_ee_x_m"], s[f"{robot}_ee_y_m"], color=colour, lw=width, zorder=3,
@@ -345,7 +351,7 @@ def paths_figure(runs: Sequence[RunData], world: dict | None) -> Figure:
         labels.append(run.label)
     handles += [Line2D([], [], color="k", marker="^", ls="none", ms=3.5),
                 Line2D([], [], color="0.4", marker="s", ls="none", ms=3)]
-    labels += ["base start", "base end"]
+    labels += ["base start", "base end (run's colour)"]
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("$x$ [m]")
     ax.set_ylabel("$y$ [m]")

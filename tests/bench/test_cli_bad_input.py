@@ -25,6 +25,9 @@ CASES = [
     ("scenario=doorway planner=prm scenario.problem.start=[0.0,0.0,0.0]", "scenario.problem.start"),
     ("scenario=doorway planner=none", "planner.name"),
     ("scenario.path.segments.1.arc.radius=-1", "scenario.path.segments[1].arc.radius"),
+    ("seed=range(3)", "-m (--multirun)"),  # a sweep without -m
+    ("+bogus=1", "bogus"),  # '+' adds a key the harness never reads
+    ("+sim.rendr=true", "sim.rendr"),
 ]
 
 
@@ -65,3 +68,10 @@ def test_hardware_check_pings_the_emulated_devices(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.count("OpenCR") == 2 and "ok" in proc.stdout
     assert not (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_a_hardware_choice_without_the_hardware_sim_warns(tmp_path):
+    proc = _bench("sim=kinematic", "hardware=opencr", "max_duration_s=0.5", "log_mcap=false", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: hardware=opencr has no effect without sim=hardware" in proc.stderr
+    assert (tmp_path / "run" / "metrics.json").exists()

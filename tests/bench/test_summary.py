@@ -1,0 +1,39 @@
+"""The summary the CLI prints after a trial."""
+
+from bench.summary import format_summary
+
+METRICS = {
+    "reached_goal": True,
+    "failure": None,
+    "load_length_error_max_m": 5.33e-4,
+    "duration_s": 36.4,
+    "role_switches": 2,
+    "rod_tension_max_n": 0.16,
+    "rod_force_max_n": 0.52,
+    "tracking_error_leader_rms_m": float("nan"),
+}
+
+
+def _rows(text: str) -> dict[str, str]:
+    return {line[:26].strip(): line[26:].strip() for line in text.splitlines()[1:]}
+
+
+def test_values_are_scaled_and_labelled():
+    rows = _rows(format_summary(METRICS, "title"))
+    assert rows["max |l - l0|"] == "0.533 mm"
+    assert rows["time to goal"] == "36.4 s"
+    assert rows["max force along the rod"] == "0.16 N"
+    assert rows["max force at a fixture"] == "0.52 N"
+    assert "leader tracking rms" not in rows  # NaN: not measured
+
+
+def test_a_trial_that_did_not_arrive_has_no_time_to_goal():
+    rows = _rows(format_summary({**METRICS, "reached_goal": False, "failure": "time limit", "duration_s": 200.0}, "t"))
+    assert "time to goal" not in rows
+    assert rows["ended after"] == "200 s"
+    assert rows["failure"] == "time limit"
+
+
+def test_role_switches_only_with_leader_auto():
+    assert "leader role switches" not in _rows(format_summary(METRICS, "t", leader="robot1"))
+    assert _rows(format_summary(METRICS, "t", leader="auto"))["leader role switches"] == "2"
