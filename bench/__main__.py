@@ -72,6 +72,10 @@ def main() -> None:
             sys.exit(EXIT_BAD_INPUT)
         for warning in warnings:
             print(f"warning: {warning}", file=sys.stderr)
+    # Hydra's argument parser takes -m only before the overrides; accept it anywhere
+    flags = [a for a in argv if a in ("-m", "--multirun")]
+    if flags and argv[: len(flags)] != flags:
+        sys.argv[1:] = flags + [a for a in argv if a not in ("-m", "--multirun")]
     register_schemas()
     run()
 

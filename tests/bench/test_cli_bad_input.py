@@ -58,6 +58,16 @@ def test_bad_value_inside_a_sweep_fails_before_any_trial(tmp_path):
     assert not (tmp_path / "sweep").exists()
 
 
+def test_multirun_flag_after_the_overrides_still_sweeps(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "bench", "sim=kinematic", "max_duration_s=0.3", "log_mcap=false", "seed=0,1", "-m",
+         f"hydra.sweep.dir={tmp_path}/sweep"],
+        capture_output=True, text=True, timeout=120, cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert len(list((tmp_path / "sweep").glob("*/metrics.json"))) == 2
+
+
 def test_a_real_robot_without_its_port_is_bad_input(tmp_path):
     proc = _bench("sim=hardware", "hardware=dynamixel", cwd=tmp_path)
     assert proc.returncode == 2 and "hardware.robots.robot1.port" in proc.stderr and "conf/local" in proc.stderr
