@@ -10,7 +10,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from bench.config_check import CONF_DIR, check_command_line
+from bench.config_check import CONF_DIR, check_command_line, multirun_flags
 from bench.config_schema import register_schemas
 from methods.errors import ConfigError
 
@@ -73,9 +73,9 @@ def main() -> None:
         for warning in warnings:
             print(f"warning: {warning}", file=sys.stderr)
     # Hydra's argument parser takes -m only before the overrides; accept it anywhere
-    flags = [a for a in argv if a in ("-m", "--multirun")]
+    flags = multirun_flags(argv)
     if flags and argv[: len(flags)] != flags:
-        sys.argv[1:] = flags + [a for a in argv if a not in ("-m", "--multirun")]
+        sys.argv[1:] = flags + [a for a in argv if a not in flags]
     register_schemas()
     run()
 

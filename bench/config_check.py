@@ -71,11 +71,21 @@ def sweep_points(overrides: Sequence[str]) -> list[list[str]]:
     return points
 
 
+#: Subtrees whose keys are optional and checked by their own builder (`hardware.hardware_config`
+#: rejects a misspelt per-robot key), so a ``+key`` there is not refused here.
+OPEN_SUBTREES = ("hardware.",)
+
+
+def multirun_flags(argv: Sequence[str]) -> list[str]:
+    """The arguments of ``argv`` that ask Hydra for a multirun: ``-m``, ``--multirun`` or an abbreviation."""
+    return [a for a in argv if a == "-m" or (len(a) >= 3 and "--multirun".startswith(a))]
+
+
 def check_command_line(argv: Sequence[str]) -> list[str]:
     """Compose and build every point of the command line's sweep; raise `ConfigError` on the first bad one.
 
     Also rejects what Hydra would accept but the harness cannot use: a sweep without ``-m``, and a
-    key added with ``+`` that is not a config group (the harness reads no such key).
+    key added with ``+`` or ``++`` that the config does not have (the harness would never read it).
 
     Returns:
         Warnings (one line each) about choices that will have no effect.
@@ -85,7 +95,7 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
 
     register_schemas()
     overrides = config_overrides(argv)
-    multirun = any(a in ("-m", "--multirun") for a in argv)
+    multirun = bool(multirun_flags(argv)) or any(a.replace(" ", "") == "hydra.mode=MULTIRUN" for a in argv)
     _check_override_kinds(overrides, multirun)
     sims = set()
     for point in sweep_points(overrides):
@@ -93,26 +103,40 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
         Trial(OmegaConf.to_container(cfg, resolve=True))
         sims.add(cfg.sim.name)
     warnings = []
-    hardware = [o for o in overrides if o.lstrip("+~").split("=", 1)[0] == "hardware"]
+    hardware = [o for o in overrides if not o.startswith("~") and _key_root(o) == "hardware"]
     if hardware and "hardware" not in sims:
         warnings.append(f"{hardware[0]} has no effect without sim=hardware (this runs sim={', '.join(sorted(sims))})")
     return warnings
 
 
 def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
-    """A sweep needs ``-m``; ``+key=value`` must add a config group, not a key nobody reads."""
+    """A sweep needs ``-m``; ``+key=value`` / ``++key=value`` must name a group or a key the config has."""
     parser = OverridesParser.create()
     try:
         parsed = parser.parse_overrides(list(overrides))
     except HydraException as exc:
         raise ConfigError("command line", _first_line(str(exc))) from None
     for ov in parsed:
-        key = ov.get_key_element()
         if ov.is_sweep_override() and not multirun:
-            raise ConfigError(key, f"is a sweep ({ov.input_line}); run it with -m (--multirun), or give one value")
-        if ov.is_add() and not (CONF_DIR / ov.key_or_group).is_dir():
-            why = "is not a key of the config ('+' adds it, but nothing reads it); see `python -m bench --cfg job`"
-            raise ConfigError(ov.key_or_group, why)
+            why = f"is a sweep ({ov.input_line}); run it with -m (--multirun), or give one value"
+            raise ConfigError(ov.get_key_element(), why)
+    for ov in parsed:
+        key = ov.key_or_group
+        if not (ov.is_add() or ov.is_force_add()) or (CONF_DIR / key).is_dir() or key.startswith(OPEN_SUBTREES):
+            continue
+        others = [o for o in overrides if o != ov.input_line]
+        base = compose_config(sweep_points(others)[0])
+        if OmegaConf.select(base, key, default=_ABSENT) is _ABSENT:
+            why = "is not a key of the config ('+' would add it, but nothing reads it); see `python -m bench --cfg job`"
+            raise ConfigError(key, why)
+
+
+_ABSENT = object()
+
+
+def _key_root(override: str) -> str:
+    """The first component of an override's key: ``hardware`` for ``+hardware.robots.robot1.port=x``."""
+    return override.lstrip("+").split("=", 1)[0].split(".", 1)[0]
 
 
 def compose_config(overrides: Sequence[str]):

@@ -83,8 +83,9 @@ class PybulletRecorder:
         frame = np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3]
         image = Image.fromarray(np.ascontiguousarray(frame))
         draw = ImageDraw.Draw(image)
-        draw.rectangle([0, 0, width, 14], fill=(255, 255, 255))
-        draw.text((4, 2), caption, fill=(0, 0, 0))
+        bottom = draw.multiline_textbbox((4, 2), caption)[3]  # the caption may span several lines
+        draw.rectangle([0, 0, width, bottom + 2], fill=(255, 255, 255))
+        draw.multiline_text((4, 2), caption, fill=(0, 0, 0))
         if self._writer is None:
             self._writer = iio.imopen(self.path, "w", plugin="pillow")
         self._writer.write(np.asarray(image), bits=GIF_BITS, duration=self._duration_ms, loop=0)

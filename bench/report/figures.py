@@ -45,6 +45,11 @@ ROBOT_COLOURS = {"robot1": "#1f77b4", "robot2": "#ff7f0e"}
 JOINT_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a")
 #: One colour per run or group, in report order (PNG, RRT-sampling, SLQ MPC, ...).
 METHOD_COLOURS = ("#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf")
+
+
+def group_colours(labels: Sequence[str]) -> dict[str, str]:
+    """A colour per group label, by the labels' order: pass the same map to every figure of a report."""
+    return {label: METHOD_COLOURS[i % len(METHOD_COLOURS)] for i, label in enumerate(labels)}
 _STYLE = {
     "font.size": 8,
     "axes.titlesize": 8,
@@ -280,26 +285,29 @@ def joint_angle_figure(runs: Sequence[RunData]) -> Figure:
 
 
 @_styled
-def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]]) -> Figure:
+def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]],
+                           colours: dict[str, str] | None = None) -> Figure:
     """Distribution over seeds of the max and RMS load-length error [mm] of each group.
 
     Args:
         groups: (label, max errors [m], RMS errors [m]) per group, one value per trial.
+        colours: Colour per label (`group_colours`); by the groups' order when ``None``.
     """
+    colours = colours or group_colours([g[0] for g in groups])
     with plt.rc_context(_STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(COLUMN_WIDTH_IN, 0.9 + 0.28 * max(len(groups), 3)),
                                  layout="constrained", sharey=True)
     labels = [g[0] for g in groups]
     for ax, index, title in ((axes[0], 1, r"max $|\Delta l|$ [mm]"), (axes[1], 2, r"RMS $\Delta l$ [mm]")):
         data = [1e3 * np.asarray(g[index], dtype=float) for g in groups]
-        boxed = [i for i, values in enumerate(data) if len(values) >= 2]  # a box needs a spread
+        boxed = [i for i, values in enumerate(data) if len(values) >= 2]  # a box of one trial says nothing
         if boxed:
             ax.boxplot([data[i] for i in boxed], positions=[i + 1 for i in boxed], orientation="horizontal",
                        widths=0.6, showfliers=False, medianprops={"color": "k"})
         rng = np.random.default_rng(0)
         for i, values in enumerate(data):
             jitter = rng.uniform(-0.12, 0.12, len(values))
-            colour = METHOD_COLOURS[i % len(METHOD_COLOURS)]
+            colour = colours.get(groups[i][0], "0.3")
             ax.plot(values, np.full(len(values), i + 1) + jitter, "o", ms=2.5, color=colour, alpha=0.7, zorder=3)
         ax.set_xlabel(title)
         values = np.concatenate([v for v in data if len(v)]) if any(len(v) for v in data) else np.ones(1)
@@ -317,11 +325,13 @@ def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]])
 
 
 @_styled
-def paths_figure(runs: Sequence[RunData], world: dict | None) -> Figure:
+def paths_figure(runs: Sequence[RunData], world: dict | None, colours: dict[str, str] | None = None) -> Figure:
     """Top view: obstacles, desired end-effector trajectories, measured end-effector paths of each run.
 
     Inner path robot1, outer robot2 (the paper's set-up); markers show where each base started and ended.
+    ``colours`` maps run labels to colours (`group_colours`); by the runs' order when ``None``.
     """
+    colours = colours or group_colours([r.label for r in runs])
     with plt.rc_context(_STYLE):
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH_IN, 3.3), layout="constrained")
     handles, labels = [], []
@@ -338,7 +348,7 @@ def paths_figure(runs: Sequence[RunData], world: dict | None) -> Figure:
         labels.append("desired $T_a$")
     for k, run in enumerate(runs):
         s = run.series
-        colour = METHOD_COLOURS[k % len(METHOD_COLOURS)]
+        colour = colours.get(run.label, "0.3")
         width = 1.0 + 0.7 * (len(runs) - 1 - k)  # earlier runs wider, so overlapping paths stay visible
         for robot in ROBOTS:
             ax.plot(s[f"{robot}_ee_x_m"], s[f"{robot}_ee_y_m"], color=colour, lw=width, zorder=3,

@@ -113,6 +113,7 @@ def build_report(
     for _, row in failed[failed["note"] != ""].iterrows():
         report.notes.append(f"{row.get('run_subdir') or row.get('run_dir')}: {row['failure']}; {row['note']}")
 
+    colours = figures.group_colours([_label(k, columns) for k in _keys(table, columns)])  # one map: all figures
     runs, chosen = _figure_runs(table, columns, base, seed, report.notes)
     report.seed_shown = chosen if runs else None
     if runs:
@@ -122,10 +123,10 @@ def build_report(
         report.files += figures.save_figure(figures.tracking_error_figure(runs), out, "fig_tracking_error", formats)
         report.files += figures.save_figure(figures.velocity_figure(runs), out, "fig_velocities", formats)
         report.files += figures.save_figure(figures.joint_angle_figure(runs), out, "fig_joint_angles", formats)
-        report.files += figures.save_figure(figures.paths_figure(runs, world), out, "fig_paths_top", formats)
+        report.files += figures.save_figure(figures.paths_figure(runs, world, colours), out, "fig_paths_top", formats)
     box_groups = _box_groups(table, columns, include_failed)
     if box_groups:
-        report.files += figures.save_figure(figures.load_length_box_figure(box_groups), out,
+        report.files += figures.save_figure(figures.load_length_box_figure(box_groups, colours), out,
                                             "fig_load_length_box", formats)
 
     table_csv, table_parquet = out / "results.csv", out / "results.parquet"

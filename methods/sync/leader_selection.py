@@ -19,10 +19,11 @@ matters; ``mode="auto"`` hands it over with hysteresis by one of two criteria:
 Which robot should lead is not obvious. While both arms get where they are asked (the leader to
 its desired point, the follower to its point's projection onto the sphere of radius l around the
 leader's end effector), the follower's miss is exactly | |d_1 - d_2| - l | for desired points d_a,
-whichever robot leads (tests/methods/ik/test_leader_follower_ik.py). The role matters only where
-an arm cannot get there: a leader short of its point passes on the component of its miss along
-the rod, and a follower held by a joint limit or its rate box misses by more. The criteria are
-therefore options to be compared on the scenarios, not a settled answer.
+whichever robot leads (tests/methods/ik/test_leader_follower_ik.py): the role decides which robot
+carries the miss, not its size. The size changes only where an arm cannot get there: a leader
+short of its point passes on the component of its miss along the rod, and a follower held by a
+joint limit or its rate box misses by more. The criteria are therefore options to be compared on
+the scenarios, not a settled answer.
 
 Hysteresis: on a straight stretch (curvature below ``curvature_threshold_per_m``) or where the two
 paths turn opposite ways (the inflection of an S), the leader is kept; a switch needs the other

@@ -28,6 +28,8 @@ CASES = [
     ("seed=range(3)", "-m (--multirun)"),  # a sweep without -m
     ("+bogus=1", "bogus"),  # '+' adds a key the harness never reads
     ("+sim.rendr=true", "sim.rendr"),
+    ("++bogus=1", "bogus"),
+    ("sim=hardware hardware=emulated +hardware.robots.robot1.devce_id=5", "hardware.robots.robot1.devce_id"),
 ]
 
 
@@ -66,6 +68,23 @@ def test_multirun_flag_after_the_overrides_still_sweeps(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert len(list((tmp_path / "sweep").glob("*/metrics.json"))) == 2
+
+
+@pytest.mark.parametrize("multirun", ["--multi", "hydra.mode=MULTIRUN"])
+def test_other_spellings_of_multirun_are_multiruns(multirun, tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "bench", multirun, "sim=kinematic", "max_duration_s=0.3", "log_mcap=false",
+         "seed=0,1", f"hydra.sweep.dir={tmp_path}/sweep"],
+        capture_output=True, text=True, timeout=120, cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert len(list((tmp_path / "sweep").glob("*/metrics.json"))) == 2
+
+
+def test_plus_plus_may_override_an_existing_key(tmp_path):
+    proc = _bench("++seed=3", "sim=kinematic", "max_duration_s=0.3", "log_mcap=false", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "run" / "metrics.json").exists()
 
 
 def test_a_real_robot_without_its_port_is_bad_input(tmp_path):

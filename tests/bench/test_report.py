@@ -194,3 +194,16 @@ def test_figure_seed_can_be_chosen(sweep, tmp_path):
     default = build_report(sweep, out_dir=tmp_path / "out0", formats=("png",))
     assert default.seed_shown == 0  # the smallest seed at which every method succeeded
     assert isinstance(load_results(sweep), pd.DataFrame)
+
+
+def test_a_group_keeps_its_colour_when_another_is_missing_from_a_figure():
+    from bench.report import figures
+
+    colours = figures.group_colours(["PNG", "RRT sampling", "SLQ MPC"])
+    assert len(set(colours.values())) == 3
+    # the box figure of a sweep where PNG has no successful trial: RRT keeps RRT's colour
+    groups = [("RRT sampling", np.array([1e-3, 2e-3]), np.array([5e-4, 6e-4])), ("SLQ MPC", np.array([3e-3]),
+              np.array([1e-3]))]
+    fig = figures.load_length_box_figure(groups, colours)
+    dots = [line for line in fig.axes[0].get_lines() if line.get_marker() == "o"]
+    assert [d.get_color() for d in dots] == [colours["RRT sampling"], colours["SLQ MPC"]]
