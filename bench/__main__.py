@@ -16,6 +16,8 @@ from methods.errors import ConfigError
 
 EXIT_BAD_INPUT = 2
 EXIT_TRIAL_FAILED_ON_HARDWARE = 1
+#: The shell's status for a process ended by SIGINT (128 + 2).
+EXIT_INTERRUPTED = 130
 
 
 @hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
@@ -42,6 +44,11 @@ def run(cfg: DictConfig) -> float:
         title = f"{choices.get('method')}{sync} / {choices.get('sim')} on {choices.get('scenario')}"
         leader = None if cfg.method.name == "mpc" else str(cfg.leader)
         print(format_summary(metrics, f"{title}, seed {cfg.seed}  ->  {run_dir}", leader), flush=True)
+    if outcome.interrupted:
+        stop = f"; safe stop: {metrics['safe_stop']}" if metrics.get("safe_stop") else ""
+        print(f"error: trial interrupted (Ctrl-C) after {metrics.get('steps', 0)} steps{stop}; "
+              f"its outputs are in {run_dir}", file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)  # a sweep stops here too
     if cfg.sim.name == "hardware" and not metrics.get("reached_goal"):
         print(f"error: hardware trial ended: {metrics.get('failure')}", file=sys.stderr)
         if hc.mode != RunMode.MULTIRUN:
@@ -77,7 +84,11 @@ def main() -> None:
     if flags and argv[: len(flags)] != flags:
         sys.argv[1:] = flags + [a for a in argv if a not in flags]
     register_schemas()
-    run()
+    try:
+        run()
+    except KeyboardInterrupt:  # before or after a trial's control loop (the loop keeps its record itself)
+        print("error: interrupted (Ctrl-C)", file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
 
 
 if __name__ == "__main__":

@@ -37,6 +37,10 @@ from sims.assets import urdf_path
 PROJECTION_WINDOW = (3, 6)
 
 
+#: The ``failure`` of a trial ended by Ctrl-C.
+INTERRUPTED = "interrupted (Ctrl-C)"
+
+
 @dataclass
 class TrialOutcome:
     """What a trial leaves: its metrics and its step records.
@@ -48,6 +52,11 @@ class TrialOutcome:
 
     metrics: dict[str, Any]
     records: list[StepRecord] = field(default_factory=list)
+
+    @property
+    def interrupted(self) -> bool:
+        """Whether Ctrl-C ended the trial (its outputs are complete up to that step)."""
+        return self.metrics.get("failure") == INTERRUPTED
 
 
 class Trial:
@@ -121,12 +130,8 @@ class Trial:
                 # the arms cannot take up the rod, a backend cannot start: a result with its reason,
                 # and the steps recorded so far are kept
                 failure = f"{type(exc).__name__}: {exc}"
-            except KeyboardInterrupt:
-                failure = "interrupted (Ctrl-C)"
-                _event(sinks, records, "error", failure)
-                raise
             finally:
-                if failure is not None and failure != "interrupted (Ctrl-C)":
+                if failure is not None:
                     _event(sinks, records, "error", f"trial failed: {failure}")
         metrics = compute_metrics(
             records,
@@ -193,8 +198,32 @@ class Trial:
             loop = _WholeBodyLoop(self, planned, curves)
         joints0 = loop.initial_joints(poses)
         backend: Backend = make_backend(self.cfg["sim"], self.cfg.get("hardware"), context)
-        failure: str | None = None
         n_max = int(math.ceil(self.settings.max_duration_s / dt))
+        try:
+            failure, backend_metrics = self._steps(backend, loop, poses, joints0, n_max, records, sinks, progress)
+        except KeyboardInterrupt:
+            # Ctrl-C is a result too: the backend's exit has made its safe stop (on hardware: zero
+            # velocity, torque off), and the steps so far, its report and the metrics are kept
+            failure = INTERRUPTED
+            backend_metrics = _metrics_after_interrupt(backend)
+        if failure is None and not loop.done:
+            failure = "stopped before the goal"
+        extra = loop.metrics()
+        return failure, backend_metrics | extra
+
+    def _steps(
+        self,
+        backend: Backend,
+        loop: _LeaderFollowerLoop | _WholeBodyLoop,
+        poses: tuple[Pose2D, Pose2D],
+        joints0: list[np.ndarray],
+        n_max: int,
+        records: list[StepRecord],
+        sinks: Sequence[TrialSink],
+        progress: bool,
+    ) -> tuple[str | None, dict[str, Any]]:
+        """Reset the backend and step it until the goal, a failure or ``n_max`` steps; close it."""
+        failure: str | None = None
         with backend:
             reading = backend.reset(poses, joints0)
             records.append(loop.record(0, reading, None))
@@ -224,10 +253,15 @@ class Trial:
             if failure is None and reading.failure:
                 failure = reading.failure
             backend_metrics = backend.metrics()
-        if failure is None and not loop.done:
-            failure = "stopped before the goal"
-        extra = loop.metrics()
-        return failure, backend_metrics | extra
+        return failure, backend_metrics
+
+
+def _metrics_after_interrupt(backend: Backend) -> dict[str, Any]:
+    """The backend's metrics after Ctrl-C (its safe-stop report on hardware), or none if it cannot say."""
+    try:
+        return dict(backend.metrics())
+    except Exception:  # noqa: BLE001 - an interrupted backend may be half torn down; keep the rest
+        return {}
 
 
 class _LeaderFollowerLoop:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import math
 import threading
 import time
@@ -101,6 +102,7 @@ class HardwareBackend:
         self._clipped_steps = 0
         self._clip_reasons: dict[str, int] = {}
         self._closed = False
+        self._gc_frozen = False
         self._final_stop: SafeStopReport | None = None
         self.safe_stop_report: SafeStopReport | None = None
         self.exit_reason: str | None = None
@@ -198,6 +200,13 @@ class HardwareBackend:
             if self.rig is not None:
                 self.rig.start_trial()
             self._step = 0
+            if not self._gc_frozen:
+                # one full collection before the first period, and what survives it frozen out of
+                # later ones: a periodic collection then scans only what the trial allocates, not
+                # the whole heap (tens of ms: a missed deadline, or a reply timeout on the emulators)
+                gc.collect()
+                gc.freeze()
+                self._gc_frozen = True
             self._t0 = time.monotonic()
             self._deadline.start()
             self._states = self._build_states()
@@ -291,6 +300,9 @@ class HardwareBackend:
                 self._master.disconnect()
             if self.rig is not None:
                 self.rig.stop()
+            if self._gc_frozen:
+                gc.unfreeze()
+                self._gc_frozen = False
             if self.lifecycle.state is not LifecycleState.FINALIZED:
                 self.lifecycle.transition("finalize")
 

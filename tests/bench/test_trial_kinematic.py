@@ -70,3 +70,23 @@ def test_a_harness_error_inside_the_loop_is_a_failed_trial_not_a_crash(monkeypat
     assert not m["reached_goal"]
     assert m["failure"] == "IKError: the arms cannot hold the rod at the first waypoints: test"
     assert m["planning_time_s"] >= 0  # what was done before the error is still reported
+
+
+def test_ctrl_c_ends_the_trial_as_a_result_keeping_its_steps(monkeypatch):
+    from sims.kinematic_backend import KinematicBackend
+
+    real_step, calls = KinematicBackend.step, []
+
+    def step(self, commands):
+        calls.append(1)
+        if len(calls) == 40:
+            raise KeyboardInterrupt
+        return real_step(self, commands)
+
+    monkeypatch.setattr(KinematicBackend, "step", step)
+    outcome = Trial(_cfg("method=png")).run()
+    assert outcome.interrupted
+    assert outcome.metrics["failure"] == "interrupted (Ctrl-C)" and not outcome.metrics["reached_goal"]
+    assert len(outcome.records) == 40  # the reset and the 39 steps before Ctrl-C
+    assert outcome.metrics["steps"] == 39
+    assert outcome.metrics["load_length_error_max_m"] <= 1e-3  # the metrics of what was recorded

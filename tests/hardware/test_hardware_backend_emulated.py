@@ -181,3 +181,59 @@ def test_explicit_lifecycle_configure_activate_deactivate(context):
         "active",
         "finalized",
     ]
+
+
+def test_ctrl_c_on_the_command_line_stops_safely_and_keeps_the_outputs(tmp_path):
+    """SIGINT to `python -m bench` on the (paced) emulated robots: safe stop, outputs, one line, exit 130."""
+    import json
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    run = tmp_path / "run"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bench", "sim=hardware", "hardware=emulated", "sim.realtime=true", "log_mcap=true",
+         f"hydra.run.dir={run}"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+    )
+    deadline = time.monotonic() + 60.0
+    while not (run / "trial.mcap").exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+    time.sleep(1.0)  # into the move to the start configuration (realtime: several seconds)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: trial interrupted (Ctrl-C)"), err
+    assert "Traceback" not in err
+    metrics = json.loads((run / "metrics.json").read_text())
+    assert metrics["failure"] == "interrupted (Ctrl-C)" and metrics["exit_reason"] == "interrupted (Ctrl-C)"
+    assert metrics["safe_stop_confirmed"] == 1
+
+
+def test_an_emulated_trial_does_not_depend_on_logging(tmp_path):
+    """The same trial with and without the MCAP log: the same outcome, no spurious reply timeout.
+
+    Before the backend froze the heap at reset, a full garbage collection of the CLI's heap in the
+    middle of a trial paused the in-process emulators for 50-90 ms, past the reply timeout, at a
+    step that depended on what else was allocated (the log), and the held state changed the trial.
+    """
+    import json
+    import subprocess
+    import sys
+
+    out = {}
+    for log in ("true", "false"):
+        run = tmp_path / f"log_{log}"
+        proc = subprocess.run(
+            [sys.executable, "-m", "bench", "sim=hardware", "hardware=emulated", f"log_mcap={log}", "progress=false",
+             "max_duration_s=14", f"hydra.run.dir={run}"],
+            capture_output=True, text=True, timeout=180, cwd=tmp_path,
+        )
+        assert "Traceback" not in proc.stderr, proc.stderr
+        out[log] = json.loads((run / "metrics.json").read_text())
+    for m in out.values():
+        assert m["comm_failures"] == 0, m
+    assert out["true"]["load_length_error_max_m"] == out["false"]["load_length_error_max_m"]
+    assert out["true"]["steps"] == out["false"]["steps"]
