@@ -8,9 +8,8 @@ from typing import Any
 import numpy as np
 
 from hardware.drivers.robot_io import DeviceReport
-from hardware.emulation.emulated_rig import EmulatedRig
-from hardware.hardware_config import ROBOTS, HardwareConfig
-from hardware.robot_io_factory import build_robot_ios
+from hardware.hardware_config import HardwareConfig
+from hardware.robot_io_factory import build_emulated_rig, build_robot_ios
 from methods.backend import RobotLimits
 from methods.errors import HardwareFault
 
@@ -46,16 +45,7 @@ def check_devices(hardware_cfg: Mapping[str, Any], limits: RobotLimits | None = 
     lim = limits or _CHECK_LIMITS
     rig = None
     if config.emulated:
-        rig = EmulatedRig(
-            config.device,
-            ROBOTS,
-            lim.wheel_radius_m,
-            lim.wheel_separation_m,
-            {},
-            realtime=True,
-            seed=0,
-            counts_per_rev=config.counts_per_rev,
-        ).start()
+        rig = build_emulated_rig(config, lim, realtime=True, seed=0, with_faults=False).start()
     ios, master = build_robot_ios(config, lim, rig)
     reports: list[DeviceReport] = []
     try:

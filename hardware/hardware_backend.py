@@ -17,7 +17,7 @@ from hardware.drivers.setup_retry import retry_outcome
 from hardware.emulation.emulated_rig import EmulatedRig
 from hardware.hardware_config import ROBOTS, HardwareConfig
 from hardware.lifecycle import Lifecycle, LifecycleState
-from hardware.robot_io_factory import build_robot_ios
+from hardware.robot_io_factory import build_emulated_rig, build_robot_ios
 from hardware.safety.command_limiter import CommandLimiter
 from hardware.safety.command_watchdog import CommandWatchdog
 from hardware.safety.deadline_monitor import DeadlineMonitor
@@ -577,21 +577,7 @@ class HardwareBackend:
         return signals
 
     def _make_rig(self) -> EmulatedRig:
-        cfg, lim = self.config, self.context.limits
-        return EmulatedRig(
-            cfg.device,
-            ROBOTS,
-            lim.wheel_radius_m,
-            lim.wheel_separation_m,
-            cfg.faults,
-            realtime=self.realtime,
-            seed=self.context.seed,
-            counts_per_rev=cfg.counts_per_rev,
-            can_nodes={r.name: (r.can.left_node, r.can.right_node) for r in cfg.robots if r.can is not None},
-            arm_ids={r.name: r.dynamixel.arm_ids for r in cfg.robots if r.dynamixel is not None},
-            extra_ids={r.name: r.dynamixel.extra_ids for r in cfg.robots if r.dynamixel is not None},
-            wheel_ids={r.name: r.dynamixel.wheel_ids for r in cfg.robots if r.dynamixel is not None},
-        )
+        return build_emulated_rig(self.config, self.context.limits, realtime=self.realtime, seed=self.context.seed)
 
     def _event(self, text: str) -> None:
         self.events.append((time.monotonic(), text))

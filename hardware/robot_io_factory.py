@@ -12,9 +12,39 @@ from hardware.drivers.opencr_robot_io import OpenCrRobotIO
 from hardware.drivers.robot_io import RobotIO
 from hardware.drivers.xm430_bus import Xm430Bus
 from hardware.emulation.emulated_rig import EmulatedRig
-from hardware.hardware_config import HardwareConfig
+from hardware.hardware_config import ROBOTS, HardwareConfig
 from methods.backend import RobotLimits
 from methods.errors import ConfigError
+
+
+def build_emulated_rig(
+    config: HardwareConfig, limits: RobotLimits, *, realtime: bool, seed: int, with_faults: bool = True
+) -> EmulatedRig:
+    """The emulators of ``config``'s device kind, answering at the configured IDs (not started).
+
+    Args:
+        config: The ``hardware`` group (``hardware=emulated``).
+        limits: The robots' limits (wheel radius and separation).
+        realtime: Pace the emulators on the wall clock, or on a manual clock the backend advances.
+        seed: Seed of the fault draws.
+        with_faults: Inject ``config.faults`` (the device check does not).
+    """
+    robots = config.robots
+    return EmulatedRig(
+        config.device,
+        ROBOTS,
+        limits.wheel_radius_m,
+        limits.wheel_separation_m,
+        config.faults if with_faults else {},
+        realtime=realtime,
+        seed=seed,
+        counts_per_rev=config.counts_per_rev,
+        can_nodes={r.name: (r.can.left_node, r.can.right_node) for r in robots if r.can is not None},
+        arm_ids={r.name: r.dynamixel.arm_ids for r in robots if r.dynamixel is not None},
+        extra_ids={r.name: r.dynamixel.extra_ids for r in robots if r.dynamixel is not None},
+        wheel_ids={r.name: r.dynamixel.wheel_ids for r in robots if r.dynamixel is not None},
+        opencr_ids={r.name: r.opencr.device_id for r in robots if r.opencr is not None},
+    )
 
 
 def build_robot_ios(

@@ -64,6 +64,7 @@ class EmulatedRig:
         arm_ids: Arm servo IDs (joint1..4) per robot.
         extra_ids: Extra arm servo IDs per robot.
         wheel_ids: Wheel servo IDs per robot (dynamixel).
+        opencr_ids: OpenCR IDs per robot (opencr).
     """
 
     def __init__(
@@ -80,6 +81,7 @@ class EmulatedRig:
         arm_ids: Mapping[str, Sequence[int]] | None = None,
         extra_ids: Mapping[str, Sequence[int]] | None = None,
         wheel_ids: Mapping[str, Sequence[int]] | None = None,
+        opencr_ids: Mapping[str, int] | None = None,
     ) -> None:
         self.device = device
         self.robots = tuple(robots)
@@ -103,7 +105,8 @@ class EmulatedRig:
             arm = tuple((arm_ids or {}).get(name, (11, 12, 13, 14)))
             extra = tuple((extra_ids or {}).get(name, (15,)))
             if device == "opencr":
-                bus = opencr_robot_bus(log, truth, wheel_radius_m, wheel_separation_m)
+                opencr_id = (opencr_ids or {}).get(name, 200)
+                bus = opencr_robot_bus(log, truth, wheel_radius_m, wheel_separation_m, opencr_id)
             elif device == "dynamixel":
                 wheels = tuple((wheel_ids or {}).get(name, (1, 2)))
                 bus = dynamixel_robot_bus(log, truth, wheels, arm, extra)

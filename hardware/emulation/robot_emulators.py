@@ -48,9 +48,12 @@ def dynamixel_robot_bus(
 
 
 def opencr_robot_bus(
-    log: CommandLog, truth: BaseGroundTruth, wheel_radius_m: float, wheel_separation_m: float
+    log: CommandLog, truth: BaseGroundTruth, wheel_radius_m: float, wheel_separation_m: float, device_id: int = 200
 ) -> DeviceBus:
-    """One OpenCR (ID 200) with the Waffle_OpenManipulator firmware; its wheels' travel feeds ``truth``."""
+    """One OpenCR (ID ``device_id``, the firmware's 200 by default) with the Waffle_OpenManipulator firmware.
+
+    Its wheels' travel feeds ``truth``.
+    """
     opencr = OpenCrDevice(
         wheel_radius_m=wheel_radius_m,
         wheel_separation_m=wheel_separation_m,
@@ -58,6 +61,7 @@ def opencr_robot_bus(
         joint_accel_radps2=JOINT_ACCEL_RADPS2,
         log=log,
     )
+    opencr.table.set("id", device_id)
     bus = DeviceBus([opencr])
 
     def _roll(dt_s: float, now_s: float, travel: dict[int, object]) -> None:

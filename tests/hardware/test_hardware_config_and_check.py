@@ -117,6 +117,19 @@ def test_check_devices_reports_every_emulated_device(device):
         assert all(r.firmware == "46" and "torque off" in r.state for r in reports)
 
 
+@pytest.mark.parametrize(
+    ("device", "robot1", "ids"),
+    [
+        ("dynamixel", {"wheel_ids": [3, 4], "arm_ids": [21, 22, 23, 24], "extra_ids": [25]}, {3, 4, 21, 22, 23, 24, 25}),
+        ("opencr", {"device_id": 5}, {5}),
+    ],
+)
+def test_the_emulated_check_answers_at_the_configured_ids(device, robot1, ids):
+    reports = check_devices({"kind": "emulated", "device": device, "robots": {"robot1": robot1, "robot2": {}}})
+    assert all(r.ok for r in reports), format_reports(reports)
+    assert ids <= {r.device_id for r in reports if r.robot == "robot1"}
+
+
 def test_check_devices_reports_an_unreachable_port():
     reports = check_devices(
         {"kind": "opencr", "robots": {"robot1": {"port": "/dev/no-such-1"}, "robot2": {"port": "/dev/no-such-2"}}}
