@@ -120,7 +120,7 @@ def test_check_devices_reports_every_emulated_device(device):
 @pytest.mark.parametrize(
     ("device", "robot1", "ids"),
     [
-        ("dynamixel", {"wheel_ids": [3, 4], "arm_ids": [21, 22, 23, 24], "extra_ids": [25]}, {3, 4, 21, 22, 23, 24, 25}),
+        ("dynamixel", {"wheel_ids": [3, 4], "arm_ids": [21, 22, 23, 24], "extra_ids": [25]}, {3, 4, *range(21, 26)}),
         ("opencr", {"device_id": 5}, {5}),
     ],
 )
