@@ -112,9 +112,17 @@ class CanopenMaster:
         self._received[node_id] = 0
         return node
 
+    def node(self, node_id: int) -> BaseNode402:
+        """The host's node object of drive ``node_id``; `HardwareFault` if it was never added (bus not open)."""
+        node = self.nodes.get(node_id)
+        if node is None:
+            why = "CAN interface not open" if self.network is None else "drive not added"
+            raise HardwareFault(f"can{node_id}", why)
+        return node
+
     def watch(self, node_id: int) -> None:
         """Count the TPDO receptions of ``node_id`` (after its PDO configuration has been read)."""
-        node = self.nodes[node_id]
+        node = self.node(node_id)
         for map_no in (1, 2):
             node.tpdo[map_no].add_callback(lambda _map, n=node_id: self._on_tpdo(n))
 
@@ -125,7 +133,7 @@ class CanopenMaster:
 
     def send_rpdo1(self, node_id: int, controlword: int, target_velocity: int) -> None:
         """Send RPDO1 (controlword, target velocity) to ``node_id``; a SYNC cycle is due after it."""
-        rpdo = self.nodes[node_id].rpdo[1]
+        rpdo = self.node(node_id).rpdo[1]
         rpdo["Controlword"].raw = controlword
         rpdo["Target velocity"].raw = target_velocity
         rpdo.transmit()

@@ -49,10 +49,13 @@ class CanopenRobotIO:
         self.guard = FirstReadGuard(name, devices)
 
     def open(self) -> None:
-        """Open the arm's port (ping, models) and the drives (device type)."""
+        """Open the drives (CAN interface, device type), then the arm's port (ping, models).
+
+        The CAN bus first: without it the bases cannot be stopped, and its error names the cause.
+        """
+        self.wheels.open()
         self.port.open()
         self.arm.ping_all()
-        self.wheels.open()
 
     def read_initial(self) -> IoOutcome:
         """First read of every drive and servo."""

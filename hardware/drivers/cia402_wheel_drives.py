@@ -120,7 +120,7 @@ class Cia402WheelDrives:
     def read_initial(self, guard: FirstReadGuard) -> IoOutcome:
         """Read statusword and position of each drive over SDO; a drive in FAULT is a fault."""
         for node_id in self.node_ids:
-            node = self.master.nodes[node_id]
+            node = self.master.node(node_id)
             try:
                 status = node.sdo[STATUSWORD].raw
                 self.initial_positions[node_id] = int(node.sdo[POSITION_ACTUAL].raw)
@@ -136,7 +136,7 @@ class Cia402WheelDrives:
         """Read the PDO mapping, set polarity, ramps and timeout, go OPERATIONAL, profile velocity mode."""
         try:
             for node_id in self.node_ids:
-                node = self.master.nodes[node_id]
+                node = self.master.node(node_id)
                 node.nmt.state = "PRE-OPERATIONAL"
                 node.setup_402_state_machine(read_pdos=True)
                 self.master.watch(node_id)
@@ -148,7 +148,7 @@ class Cia402WheelDrives:
                 node.nmt.state = "OPERATIONAL"
             self.master.start_background_sync()
             for node_id in self.node_ids:
-                node = self.master.nodes[node_id]
+                node = self.master.node(node_id)
                 node.op_mode = "PROFILED VELOCITY"
                 if node.op_mode != "PROFILED VELOCITY":
                     raise HardwareFault(self.device(node_id), "did not enter profile velocity mode")
@@ -162,7 +162,7 @@ class Cia402WheelDrives:
         self.master.start_background_sync()
         try:
             for node_id in self.node_ids:
-                node = self.master.nodes[node_id]
+                node = self.master.node(node_id)
                 node.rpdo[1]["Target velocity"].raw = 0
                 try:
                     node.state = "OPERATION ENABLED"
@@ -216,7 +216,7 @@ class Cia402WheelDrives:
             try:
                 self.master.send_rpdo1(node_id, CW_ENABLE_OPERATION, 0)
                 self.master.send_rpdo1(node_id, CW_QUICK_STOP, 0)
-                status = self.master.nodes[node_id].sdo[STATUSWORD].raw
+                status = self.master.node(node_id).sdo[STATUSWORD].raw
                 ok = state_of(status) in ("QUICK STOP ACTIVE", "SWITCH ON DISABLED", "FAULT")
                 actions.append(
                     StopAction(self.device(node_id), "zero velocity", ok, "" if ok else state_of(status), stamp)
@@ -233,7 +233,7 @@ class Cia402WheelDrives:
         for node_id in self.node_ids:
             stamp = time.monotonic()
             try:
-                self.master.nodes[node_id].sdo[0x6040].raw = CW_DISABLE_VOLTAGE
+                self.master.node(node_id).sdo[0x6040].raw = CW_DISABLE_VOLTAGE
                 actions.append(StopAction(self.device(node_id), "disable voltage", True, "", stamp))
             except Exception as exc:  # noqa: BLE001 - every drive must be tried
                 actions.append(StopAction(self.device(node_id), "disable voltage", False, str(exc), stamp))
@@ -263,7 +263,7 @@ class Cia402WheelDrives:
 
     def _fault(self, node_id: int) -> HardwareFault:
         try:
-            code = self.master.nodes[node_id].sdo[ERROR_CODE].raw
+            code = self.master.node(node_id).sdo[ERROR_CODE].raw
             return HardwareFault(self.device(node_id), f"drive fault: {describe_error_code(code)}")
         except SdoError as exc:
             return HardwareFault(self.device(node_id), f"drive fault (error code unreadable: {exc})")

@@ -136,3 +136,27 @@ def test_check_devices_reports_an_unreachable_port():
     )
     assert [r.ok for r in reports] == [False, False]
     assert "/dev/no-such-1" in reports[0].state
+
+
+def test_a_canopen_trial_without_its_can_bus_names_the_bus(tmp_path):
+    """No CAN interface: the start-up failure says so (not an arm ping), and the safe stop says why the
+    drives could not be stopped instead of a KeyError."""
+    import os
+    import subprocess
+    import sys
+
+    ptys = [os.openpty() for _ in range(2)]  # arm ports with nothing behind them
+    try:
+        proc = subprocess.run(
+            [sys.executable, "-m", "bench", "sim=hardware", "hardware=canopen", "hardware.can_channel=lf-no-such-can",
+             *(f"hardware.robots.robot{i + 1}.arm_port={os.ttyname(ptys[i][1])}" for i in range(2)),
+             "log_mcap=false", "progress=false", f"hydra.run.dir={tmp_path}/run"],
+            capture_output=True, text=True, timeout=120, cwd=tmp_path,
+        )
+    finally:
+        for master, slave in ptys:
+            os.close(master)
+            os.close(slave)
+    assert proc.returncode == 1, proc.stderr
+    assert "cannot open CAN interface socketcan" in proc.stderr and "KeyError" not in proc.stderr
+    assert "CAN interface not open" in proc.stderr
