@@ -34,8 +34,11 @@ def format_summary(metrics: Mapping[str, Any], title: str = "", leader: str | No
         leader: The ``leader`` setting; role switches are shown only for ``"auto"``.
     """
     lines = [title] if title else []
+    moved = metrics.get("steps", 1) != 0  # a trial that ended at start-up has no errors to speak of
     for key, label, scale, unit in SUMMARY_ROWS:
         if key not in metrics or (key == "role_switches" and leader != "auto"):
+            continue
+        if not moved and key.startswith(("load_length_error", "tracking_error")):
             continue
         if key == "duration_s" and metrics.get("reached_goal") is False:
             label = "ended after"

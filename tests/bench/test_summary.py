@@ -37,3 +37,8 @@ def test_a_trial_that_did_not_arrive_has_no_time_to_goal():
 def test_role_switches_only_with_leader_auto():
     assert "leader role switches" not in _rows(format_summary(METRICS, "t", leader="robot1"))
     assert _rows(format_summary(METRICS, "t", leader="auto"))["leader role switches"] == "2"
+
+
+def test_a_trial_that_ended_at_start_up_shows_no_errors():
+    rows = _rows(format_summary({**METRICS, "steps": 0, "reached_goal": False, "failure": "start-up: no reply"}, "t"))
+    assert "max |l - l0|" not in rows and rows["failure"] == "start-up: no reply"
