@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
+from bench.deferred_interrupt import deferred_interrupt
 from bench.trial import Trial, TrialOutcome
 from bench.trial_sink import TrialSink
 from methods.errors import ConfigError, HarnessError
@@ -43,16 +45,26 @@ def run_in_directory(cfg: Mapping[str, Any], run_dir: Path, *, progress: bool = 
         outcome = TrialOutcome(metrics=_failed_metrics(f"{type(exc).__name__}: {exc}"))
         for sink in sinks:
             sink.finish(outcome.metrics)
-    write_outputs(run_dir, outcome)
+    with deferred_interrupt() as held:
+        write_outputs(run_dir, outcome)
+    if held.received or outcome.interrupt_pending:
+        raise KeyboardInterrupt  # the outputs are complete; now the Ctrl-C may end the process
     return outcome
 
 
 def write_outputs(run_dir: Path, outcome: TrialOutcome) -> None:
-    """Write ``metrics.json`` (NaN as null) and ``timeseries.parquet`` (one row per control step)."""
-    (run_dir / "metrics.json").write_text(json.dumps(_jsonable(outcome.metrics), indent=2, sort_keys=True) + "\n")
+    """Write ``metrics.json`` (NaN as null) and ``timeseries.parquet`` (one row per control step).
+
+    Each file is written beside its name and then renamed, so a reader never sees half a file.
+    """
+    metrics = run_dir / "metrics.json"
     if outcome.records:
         frame = pd.DataFrame([r.to_row() for r in outcome.records])
-        frame.to_parquet(run_dir / "timeseries.parquet", index=False)
+        series = run_dir / "timeseries.parquet"
+        frame.to_parquet(series.with_suffix(".parquet.tmp"), index=False)
+        os.replace(series.with_suffix(".parquet.tmp"), series)
+    metrics.with_suffix(".json.tmp").write_text(json.dumps(_jsonable(outcome.metrics), indent=2, sort_keys=True) + "\n")
+    os.replace(metrics.with_suffix(".json.tmp"), metrics)
 
 
 def _failed_metrics(reason: str) -> dict[str, Any]:

@@ -21,6 +21,7 @@ from bench.components import (
     robot_limits,
     sync_policy,
 )
+from bench.deferred_interrupt import deferred_interrupt
 from bench.metrics import compute_metrics
 from bench.step_record import RobotStepRecord, StepRecord
 from bench.trial_sink import TrialSink
@@ -48,10 +49,13 @@ class TrialOutcome:
     Attributes:
         metrics: Flat metrics (``reached_goal``, ``failure``, ``load_length_error_max_m``, ...).
         records: One `StepRecord` per control step, step 0 being the state after reset.
+        interrupt_pending: A Ctrl-C came while the outputs were being completed; the caller
+            raises it once they are written (`bench.run_trial.run_in_directory` does).
     """
 
     metrics: dict[str, Any]
     records: list[StepRecord] = field(default_factory=list)
+    interrupt_pending: bool = False
 
     @property
     def interrupted(self) -> bool:
@@ -121,6 +125,8 @@ class Trial:
             planned = self._plan()
         except PlanningError as exc:
             failure = f"planning: {exc}"
+        except KeyboardInterrupt:
+            failure = INTERRUPTED
         if planned is not None:
             for sink in sinks:
                 sink.start(self.cfg, planned)
@@ -133,6 +139,21 @@ class Trial:
             finally:
                 if failure is not None:
                     _event(sinks, records, "error", f"trial failed: {failure}")
+        with deferred_interrupt() as held:  # a Ctrl-C now waits until the record is complete
+            outcome = self._finish(records, failure, planned, backend_metrics, wall_start, sinks)
+        outcome.interrupt_pending = held.received
+        return outcome
+
+    def _finish(
+        self,
+        records: list[StepRecord],
+        failure: str | None,
+        planned: PlannedTrajectories | None,
+        backend_metrics: dict[str, Any],
+        wall_start: float,
+        sinks: Sequence[TrialSink],
+    ) -> TrialOutcome:
+        """The trial's metrics from its records, handed to the sinks."""
         metrics = compute_metrics(
             records,
             load_length_m=self.load_length_m,
@@ -196,16 +217,17 @@ class Trial:
             loop = _LeaderFollowerLoop(self, planned, targets, curves)
         else:
             loop = _WholeBodyLoop(self, planned, curves)
-        joints0 = loop.initial_joints(poses)
-        backend: Backend = make_backend(self.cfg["sim"], self.cfg.get("hardware"), context)
         n_max = int(math.ceil(self.settings.max_duration_s / dt))
+        backend: Backend | None = None
         try:
+            joints0 = loop.initial_joints(poses)
+            backend = make_backend(self.cfg["sim"], self.cfg.get("hardware"), context)
             failure, backend_metrics = self._steps(backend, loop, poses, joints0, n_max, records, sinks, progress)
         except KeyboardInterrupt:
             # Ctrl-C is a result too: the backend's exit has made its safe stop (on hardware: zero
             # velocity, torque off), and the steps so far, its report and the metrics are kept
             failure = INTERRUPTED
-            backend_metrics = _metrics_after_interrupt(backend)
+            backend_metrics = _metrics_after_interrupt(backend) if backend is not None else {}
         if failure is None and not loop.done:
             failure = "stopped before the goal"
         extra = loop.metrics()

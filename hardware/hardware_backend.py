@@ -115,9 +115,11 @@ class HardwareBackend:
         return self
 
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: object) -> None:
-        if exc is not None and self.lifecycle.state is LifecycleState.ACTIVE:
-            self._safe_stop_on_exception(exc)  # Ctrl-C or an error in the harness between two steps
-        self.close()
+        try:
+            if exc is not None and self.lifecycle.state is LifecycleState.ACTIVE:
+                self._safe_stop_on_exception(exc)  # Ctrl-C or an error in the harness between two steps
+        finally:
+            self.close()  # also after a second Ctrl-C during that stop: ports, emulators, heap freeze
 
     # -- lifecycle ------------------------------------------------------------------------------
 
@@ -161,8 +163,8 @@ class HardwareBackend:
         self.lifecycle.require(LifecycleState.ACTIVE, "deactivate")
         if self._watchdog is not None:
             self._watchdog.stop()
+        report = self._run_safe_stop(reason)
         with self._io_lock:
-            report = safe_stop(self.ios, reason)
             self._release_bases()
         self.lifecycle.transition("deactivate")
         self._event(f"deactivated: {report.summary()}")
@@ -185,6 +187,14 @@ class HardwareBackend:
                         self.rig.place(name, pose, self.config.initial_joints_rad)
                     self.rig.start()
                 self.configure()
+            if not self._gc_frozen:
+                # one full collection now, torque still off and no watchdog armed, and what
+                # survives it frozen out of later ones: a periodic collection then scans only what
+                # the trial allocates, not the whole heap (tens of ms: a missed deadline, or a reply
+                # timeout on the in-process emulators)
+                gc.collect()
+                gc.freeze()
+                self._gc_frozen = True
             if self.lifecycle.state is LifecycleState.INACTIVE:
                 self.activate()
             failure = self._move_arms(targets)
@@ -200,13 +210,6 @@ class HardwareBackend:
             if self.rig is not None:
                 self.rig.start_trial()
             self._step = 0
-            if not self._gc_frozen:
-                # one full collection before the first period, and what survives it frozen out of
-                # later ones: a periodic collection then scans only what the trial allocates, not
-                # the whole heap (tens of ms: a missed deadline, or a reply timeout on the emulators)
-                gc.collect()
-                gc.freeze()
-                self._gc_frozen = True
             self._t0 = time.monotonic()
             self._deadline.start()
             self._states = self._build_states()
@@ -483,9 +486,7 @@ class HardwareBackend:
         self.exit_reason = reason
         if self._watchdog is not None:
             self._watchdog.stop()
-        with self._io_lock:
-            report = safe_stop(self.ios, reason)
-        self.safe_stop_report = report
+        report = self._run_safe_stop(reason)
         if self.lifecycle.state is not LifecycleState.ERROR:
             self.lifecycle.transition("error")
         self._event(f"safe stop: {reason}; {report.summary()}")
@@ -500,8 +501,7 @@ class HardwareBackend:
         self.exit_reason = str(fault)
         if self._watchdog is not None:
             self._watchdog.stop()
-        with self._io_lock:
-            self.safe_stop_report = safe_stop(self.ios, str(fault))
+        self._run_safe_stop(str(fault))
         if self.lifecycle.state is not LifecycleState.ERROR:
             self.lifecycle.transition("error")
         self._event(f"start-up failed: {fault}")
@@ -514,15 +514,31 @@ class HardwareBackend:
     def _safe_stop_on_exception(self, exc: BaseException) -> None:
         if self.lifecycle.state in (LifecycleState.ERROR, LifecycleState.FINALIZED):
             return
+        if self.exit_reason is not None and self.safe_stop_report is not None:
+            # a fault's safe stop ran to the end and a Ctrl-C came during it: the fault is the reason
+            self.lifecycle.transition("error")
+            return
         reason = "interrupted (Ctrl-C)" if isinstance(exc, KeyboardInterrupt) else f"{type(exc).__name__}: {exc}"
         self.detected_wall_s = time.monotonic()
-        self.exit_reason = reason
+        self.exit_reason = self.exit_reason or reason
         if self._watchdog is not None:
             self._watchdog.stop()
+        try:
+            report = self._run_safe_stop(reason)
+        finally:
+            self.lifecycle.transition("error")
+        self._event(f"safe stop: {reason}; {report.summary()}")
+
+    def _run_safe_stop(self, reason: str) -> SafeStopReport:
+        """`safe_stop` under the I/O lock, its report kept even when a Ctrl-C during it is raised again."""
         with self._io_lock:
-            self.safe_stop_report = safe_stop(self.ios, reason)
-        self.lifecycle.transition("error")
-        self._event(f"safe stop: {reason}; {self.safe_stop_report.summary()}")
+            try:
+                report = safe_stop(self.ios, reason)
+            except (KeyboardInterrupt, SystemExit) as exc:
+                self.safe_stop_report = getattr(exc, "safe_stop_report", None) or self.safe_stop_report
+                raise
+        self.safe_stop_report = report
+        return report
 
     def _on_command_timeout(self, age_s: float) -> None:
         """Watchdog thread: the harness has not stepped for ``age_s`` [s]; brake the bases."""

@@ -62,7 +62,7 @@ def safe_stop(ios: Sequence[RobotIO], reason: str) -> SafeStopReport:
     RPDO), so that every device that can hear has them within milliseconds even on a lossy bus;
     then each device is written again and its status confirmed. Every device is tried even when
     others fail or raise; a Ctrl-C during the stop is held until the stop is complete and then
-    raised again.
+    raised again, carrying the report as its ``safe_stop_report`` attribute.
 
     Args:
         ios: The robots' buses.
@@ -83,5 +83,6 @@ def safe_stop(ios: Sequence[RobotIO], reason: str) -> SafeStopReport:
                 actions.append(StopAction(io.name, action, False, f"{type(exc).__name__}: {exc}", time.monotonic()))
     report = SafeStopReport(reason, tuple(actions), started, time.monotonic())
     if interrupted is not None:
+        interrupted.safe_stop_report = report  # type: ignore[attr-defined] # the caller keeps the record
         raise interrupted
     return report

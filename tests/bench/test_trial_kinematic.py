@@ -90,3 +90,12 @@ def test_ctrl_c_ends_the_trial_as_a_result_keeping_its_steps(monkeypatch):
     assert len(outcome.records) == 40  # the reset and the 39 steps before Ctrl-C
     assert outcome.metrics["steps"] == 39
     assert outcome.metrics["load_length_error_max_m"] <= 1e-3  # the metrics of what was recorded
+
+
+def test_ctrl_c_while_planning_is_a_result_too(monkeypatch):
+    def interrupted(self):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Trial, "_plan", interrupted)
+    outcome = Trial(_cfg("method=png")).run()
+    assert outcome.interrupted and outcome.records == [] and outcome.metrics["steps"] == 0

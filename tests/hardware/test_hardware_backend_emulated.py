@@ -212,6 +212,7 @@ def test_ctrl_c_on_the_command_line_stops_safely_and_keeps_the_outputs(tmp_path)
     assert metrics["safe_stop_confirmed"] == 1
 
 
+@pytest.mark.slow  # timing-sensitive: a 35 ms scheduler stall on a loaded machine times out a reply too
 def test_an_emulated_trial_does_not_depend_on_logging(tmp_path):
     """The same trial with and without the MCAP log: the same outcome, no spurious reply timeout.
 

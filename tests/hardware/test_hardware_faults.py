@@ -207,3 +207,54 @@ def test_missed_deadline_and_command_timeout_in_real_time(context, start_poses, 
     assert any("command timeout" in text for _, text in backend.events)
     assert result.failure is not None and "missed control deadline" in result.failure
     assert metrics["loop_period_jitter_p99_s"] is not None
+
+
+def _interrupt_once(io, phase):
+    """Make ``io.phase`` raise KeyboardInterrupt on its next call (a Ctrl-C during the safe stop)."""
+    real = getattr(io, phase)
+
+    def interrupted(*args, **kwargs):
+        setattr(io, phase, real)
+        raise KeyboardInterrupt
+
+    setattr(io, phase, interrupted)
+
+
+def test_the_heap_is_frozen_for_the_trial_and_thawed_at_close(context, start_poses, start_joints):
+    import gc
+
+    backend, result, _ = _run(context, start_poses, start_joints, "opencr", {}, steps=3)
+    assert result.failure is None
+    assert gc.get_freeze_count() > 0  # collected and frozen before the first period
+    backend.close()
+    assert gc.get_freeze_count() == 0
+
+
+def test_a_second_ctrl_c_during_the_exit_safe_stop_still_stops_and_closes(context, start_poses, start_joints):
+    import gc
+
+    backend, result, _ = _run(context, start_poses, start_joints, "opencr", {}, steps=5)
+    assert result.failure is None
+    _interrupt_once(backend.ios[1], "send_torque_off")  # the second Ctrl-C, half-way through the stop
+    with pytest.raises(KeyboardInterrupt), backend:
+        raise KeyboardInterrupt  # the first, between two steps
+    assert backend.exit_reason == "interrupted (Ctrl-C)"
+    report = backend.safe_stop_report
+    assert report is not None and len(report.actions) >= 4  # every device was still tried, and it was kept
+    assert backend.lifecycle.state is LifecycleState.FINALIZED  # close() ran: ports, emulators
+    assert gc.get_freeze_count() == 0
+    assert_safe_stopped(backend, "robot1", context.dt_s)
+
+
+def test_a_ctrl_c_during_a_faults_safe_stop_keeps_the_fault_as_the_reason(context, start_poses, start_joints):
+    faults = {"overload": {"robot": "robot1", "device_id": 12, "at_step": 5}}
+    backend = make_backend(FAST, {"kind": "emulated", "device": "dynamixel", "faults": faults}, context)
+    with pytest.raises(KeyboardInterrupt), backend:
+        result = backend.reset(start_poses, start_joints)
+        assert result.failure is None
+        _interrupt_once(backend.ios[1], "stop_base")
+        for _ in range(20):
+            backend.step([RobotCommand(0.1, 0.0, start_joints[0]), RobotCommand(0.1, 0.0, start_joints[1])])
+    assert "overload" in backend.exit_reason
+    assert backend.safe_stop_report is not None and "overload" in backend.safe_stop_report.reason
+    assert backend.lifecycle.state is LifecycleState.FINALIZED
