@@ -184,6 +184,9 @@ def trial_row_from_run_dir(run_dir: Path, *, sweep_dir: Path | None = None) -> d
     for group in CHOICE_GROUPS:
         if group not in row and isinstance(config.get(group), str):
             row[group] = config[group]
+    sim = config.get("sim")
+    if row.get("sim", sim.get("name") if isinstance(sim, dict) else None) != "hardware":
+        row.pop("hardware", None)  # the hardware group only matters to sim=hardware (as in `trial_row`)
     metrics_path = run_dir / "metrics.json"
     if metrics_path.is_file():
         try:

@@ -13,8 +13,8 @@ from omegaconf import DictConfig
 #: (metric, column title, scale) of the end-of-sweep table.
 SUMMARY_COLUMNS = (
     ("load_length_error_max_m", "max|Δl| [mm]", 1e3),
-    ("tracking_error_leader_rms_m", "leader e [mm]", 1e3),
-    ("tracking_error_follower_rms_m", "follower e [mm]", 1e3),
+    ("tracking_error_leader_rms_m", "leader RMS e [mm]", 1e3),
+    ("tracking_error_follower_rms_m", "follower RMS e [mm]", 1e3),
     ("duration_s", "time [s]", 1.0),
     ("stop_events", "stops", 1.0),
 )
@@ -34,6 +34,9 @@ class SweepSummary(Callback):
         if job_return.status == JobStatus.COMPLETED:
             value = job_return.return_value
             text = f"max|Δl| = {value * 1e3:.3g} mm" if isinstance(value, float) else "done"
+            failure = _failure(Path(hc.runtime.output_dir))
+            if failure:
+                text = f"failed ({failure}); {text}"
         else:
             text = f"crashed: {job_return._return_value!r}"
         print(f"[sweep] trial #{hc.job.num} ({overrides}) finished: {text}", file=sys.stderr, flush=True)
@@ -50,6 +53,17 @@ class SweepSummary(Callback):
             print(f"[sweep] no results table in {sweep_dir}: {exc}", file=sys.stderr)
             return
         print(format_sweep_table(table, sweep_dir), flush=True)
+
+
+def _failure(run_dir: Path) -> str | None:
+    """The ``failure`` of the trial in ``run_dir`` (None if it reached its goal or left no metrics)."""
+    import json
+
+    try:
+        metrics = json.loads((run_dir / "metrics.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return None if metrics.get("reached_goal") else str(metrics.get("failure"))
 
 
 def format_sweep_table(table: Any, sweep_dir: Path) -> str:

@@ -190,12 +190,13 @@ def _robot_legend(fig: Figure, *, fixed_layout: bool = False) -> None:
 
 
 @_styled
-def load_length_figure(runs: Sequence[RunData], rod_length_m: float) -> Figure:
+def load_length_figure(runs: Sequence[RunData], rod_length_m: float, colours: dict[str, str] | None = None) -> Figure:
     """Fig. 6: the distance l(t) between the end effectors of each run against the rod's length.
 
     All panels share one y range (at least ±0.5 mm) so that the methods compare at a glance; each
-    panel states its own max |l - l0|.
+    panel states its own max |l - l0|. Each run is drawn in its colour (`group_colours`).
     """
+    colours = colours or group_colours([r.label for r in runs])
     fig, axes = _panels(len(runs), sharey=True)
     devs = [float(np.nanmax(np.abs(r.series["load_length_m"] - rod_length_m))) for r in runs]
     half = max(1.2 * max(devs, default=0.0), 5e-4)
@@ -204,12 +205,12 @@ def load_length_figure(runs: Sequence[RunData], rod_length_m: float) -> Figure:
         s = run.series
         any_stop |= _shade_stops(ax, s)
         ax.axhline(rod_length_m, color="k", ls="--", lw=0.8)
-        ax.plot(s["time_s"], s["load_length_m"], color="#2ca02c")
+        ax.plot(s["time_s"], s["load_length_m"], color=colours.get(run.label, "0.3"))
         ax.set_ylim(rod_length_m - half, rod_length_m + half)
         ax.set_ylabel("$l$ [m]")
         _two_titles(ax, run.label + ("" if run.success else " (failed)"), f"max $|l - l_0|$ = {_mm(dev)}")
-    handles = [Line2D([], [], color="#2ca02c"), Line2D([], [], color="k", ls="--", lw=0.8)]
-    labels = ["$l(t)$", f"rod length $l_0$ = {rod_length_m:.2f} m"]
+    handles = [Line2D([], [], color="0.3"), Line2D([], [], color="k", ls="--", lw=0.8)]
+    labels = ["$l(t)$ (each run in its colour)", f"rod length $l_0$ = {rod_length_m:.2f} m"]
     if any_stop:
         handles.append(Patch(color=_STOP_GREY))
         labels.append("sync stop")
@@ -311,7 +312,9 @@ def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]],
             ax.plot(values, np.full(len(values), i + 1) + jitter, "o", ms=2.5, color=colour, alpha=0.7, zorder=3)
         ax.set_xlabel(title)
         values = np.concatenate([v for v in data if len(v)]) if any(len(v) for v in data) else np.ones(1)
-        if np.all(values > 0) and values.max() / values.min() > 1e3:
+        # log when the groups differ by orders of magnitude, or all sit at round-off (a linear axis
+        # would need an offset like "1e-13" that collides with the label)
+        if np.all(values > 0) and (values.max() / values.min() > 1e3 or values.max() < 1e-3):
             ax.set_xscale("log")  # the groups differ by orders of magnitude: show them all
             ax.set_xlim(values.min() / 2.0, values.max() * 2.0)
             ax.xaxis.set_major_locator(LogLocator(base=10.0, numticks=5))

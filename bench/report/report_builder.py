@@ -82,7 +82,13 @@ def build_report(
         ResultsError: A results file is truncated or corrupt.
     """
     source = Path(source)
+    if not source.exists():
+        raise ResultsError(source, "does not exist")
+    if source.is_file() and source.name == "metrics.json":
+        source = source.parent  # a run's metrics: report on its run directory
     if source.is_file():
+        if source.suffix not in (".parquet", ".csv"):
+            raise ResultsError(source, "is not a results table: give a sweep or run directory, or a .parquet/.csv")
         base = source.parent
         table = read_table_file(source)
     else:
@@ -119,12 +125,17 @@ def build_report(
     if runs:
         rod = _rod_length(runs[0])
         world = next((r.world for r in runs if r.world is not None), None)
-        report.files += figures.save_figure(figures.load_length_figure(runs, rod), out, "fig_load_length", formats)
+        report.files += figures.save_figure(figures.load_length_figure(runs, rod, colours), out, "fig_load_length",
+                                            formats)
         report.files += figures.save_figure(figures.tracking_error_figure(runs), out, "fig_tracking_error", formats)
         report.files += figures.save_figure(figures.velocity_figure(runs), out, "fig_velocities", formats)
         report.files += figures.save_figure(figures.joint_angle_figure(runs), out, "fig_joint_angles", formats)
         report.files += figures.save_figure(figures.paths_figure(runs, world, colours), out, "fig_paths_top", formats)
     box_groups = _box_groups(table, columns, include_failed)
+    shown = {g[0] for g in box_groups}
+    for label in (_label(k, columns) for k in _keys(table, columns)):
+        if label not in shown:
+            report.notes.append(f"fig_load_length_box: {label} has no successful trial to show (--include-failed)")
     if box_groups:
         report.files += figures.save_figure(figures.load_length_box_figure(box_groups, colours), out,
                                             "fig_load_length_box", formats)
@@ -254,7 +265,7 @@ def _failure_note(row: pd.Series, base: Path) -> str:
 def _caption(include_failed: bool, table: pd.DataFrame) -> str:
     sample = "all trials" if include_failed else "successful trials"
     seeds = _seed_values(table)
-    seed_text = f"{len(seeds)} seeds" if seeds else "the trials"
+    seed_text = f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}" if seeds else "the trials"
     return (f"Mean and standard deviation over {seed_text} ({sample}) of the maximum and RMS load-length "
             "error, the RMS end-effector tracking error of leader and follower, the time to goal, the number "
             "of sync stops and the mean control compute time per step; success = successful / all trials.")
@@ -291,7 +302,8 @@ def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame
             group = [method_label(row[c]) if c == "method" else str(row[c]) for c in columns]
             seed = "" if _isnan(row.get("seed")) else str(int(row["seed"]))
             reason = str(row["failure"]).replace("|", "/") + (f" ({row['note']})" if row.get("note") else "")
-            run = str(row.get("run_subdir") or row.get("run_dir") or "")
+            subdir = row.get("run_subdir")
+            run = str(subdir if subdir and subdir != "." else row.get("run_dir") or "")  # "." for a run dir itself
             lines.append("| " + " | ".join([*group, seed, reason, run]) + " |")
         lines.append("")
     figure_files = sorted({p.stem for p in report.files if p.suffix == ".png"})

@@ -9,6 +9,7 @@ success rate counts every trial, and `failures` lists the failed ones with their
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -219,6 +220,11 @@ def _tex_escape(text: str) -> str:
     return text
 
 
+def _tex_powers(text: str) -> str:
+    r"""``3.3e-13`` as ``3.3\times10^{-13}``: an ``e`` in math mode would typeset as a variable."""
+    return re.sub(r"(\d(?:\.\d+)?)e([+-]?)0*(\d+)", lambda m: f"{m[1]}\\times10^{{{m[2].lstrip('+')}{m[3]}}}", text)
+
+
 def to_latex(summary: pd.DataFrame, columns: Sequence[str], *, caption: str, label: str = "tab:results") -> str:
     r"""The summary as a LaTeX ``table`` with a booktabs ``tabular`` (needs ``\usepackage{booktabs}``)."""
     metrics = _present(summary)
@@ -238,7 +244,7 @@ def to_latex(summary: pd.DataFrame, columns: Sequence[str], *, caption: str, lab
         cells = [_tex_escape(v) for v in _group_label(row, columns)]
         cells.append(f"{row['successes']}/{row['trials']}")
         for m in metrics:
-            text = _cell(row, m, r" \pm ")
+            text = _tex_powers(_cell(row, m, r" \pm "))
             cells.append(f"${text}$" if text != "–" else "--")
         lines.append("    " + " & ".join(cells) + r" \\")
     lines += [r"    \bottomrule", r"  \end{tabular}", r"\end{table*}"]

@@ -128,7 +128,17 @@ def test_empty_directory_is_one_clear_line_and_status_2(tmp_path):
     assert "Traceback" not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and "no trial results" in result.stderr
     missing = _report(tmp_path / "nowhere")
-    assert missing.returncode == 2 and "not a directory" in missing.stderr
+    assert missing.returncode == 2 and "does not exist" in missing.stderr
+    (tmp_path / "notes.txt").write_text("not a table\n")
+    other = _report(tmp_path / "notes.txt")
+    assert other.returncode == 2 and "is not a results table" in other.stderr
+
+
+def test_a_runs_metrics_json_reports_on_its_run(sweep, tmp_path):
+    run = next(p.parent for p in sorted(_copy(sweep, tmp_path).rglob("metrics.json")))
+    result = _report(run / "metrics.json")
+    assert result.returncode == 0, result.stderr
+    assert "1 trial (" in result.stdout and (run / "report" / "results.md").exists()
 
 
 @pytest.mark.parametrize("damage", ["metrics.json", "timeseries.parquet", "row", "trial.mcap"])
@@ -207,3 +217,11 @@ def test_a_group_keeps_its_colour_when_another_is_missing_from_a_figure():
     fig = figures.load_length_box_figure(groups, colours)
     dots = [line for line in fig.axes[0].get_lines() if line.get_marker() == "o"]
     assert [d.get_color() for d in dots] == [colours["RRT sampling"], colours["SLQ MPC"]]
+
+
+def test_latex_writes_small_numbers_as_powers_of_ten():
+    from bench.report.tables import _tex_powers
+
+    assert _tex_powers(r"3.3e-13 \pm 2.4e-15") == r"3.3\times10^{-13} \pm 2.4\times10^{-15}"
+    assert _tex_powers(r"2.83 \pm 0") == r"2.83 \pm 0"
+    assert _tex_powers("1.5e+03") == r"1.5\times10^{3}"

@@ -15,6 +15,7 @@ def test_sweep_gathers_one_row_per_trial_and_prints_a_summary(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.count("[sweep] trial #") == 4
+    assert proc.stderr.count("finished: failed (time limit") == 4  # the progress line says it failed
     assert "Sweep" in proc.stdout and "png" in proc.stdout and "rrt" in proc.stdout
     table = pd.read_parquet(sweep / "results.parquet")
     assert len(table) == 4 and set(table["method"]) == {"png", "rrt"} and set(table["seed"]) == {0, 1}
