@@ -98,11 +98,15 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
     multirun = bool(multirun_flags(argv)) or any(a.replace(" ", "") == "hydra.mode=MULTIRUN" for a in argv)
     _check_override_kinds(overrides, multirun)
     sims = set()
+    warnings = []
     for point in sweep_points(overrides):
         cfg = compose_config(point)
         Trial(OmegaConf.to_container(cfg, resolve=True))
         sims.add(cfg.sim.name)
-    warnings = []
+        if cfg.planner.name != "none" and cfg.scenario.get("path") is not None:
+            warning = f"planner={cfg.planner.name} has no effect: scenario {cfg.scenario.name} gives its path"
+            if warning not in warnings:
+                warnings.append(warning)
     hardware = [o for o in overrides if not o.startswith("~") and _key_root(o) == "hardware"]
     if hardware and "hardware" not in sims:
         warnings.append(f"{hardware[0]} has no effect without sim=hardware (this runs sim={', '.join(sorted(sims))})")

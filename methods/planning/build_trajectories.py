@@ -141,6 +141,9 @@ def _problem_footprint(scenario: Scenario, problem: PlanningProblem, settings: P
     bounds = scenario.bounds
     if bounds is None:  # Scenario.from_mapping refuses this already
         raise ScenarioError("bounds", "a planning problem needs workspace bounds")
+    (sx, sy, sh), (gx, gy, gh) = problem.start, problem.goal
+    if math.hypot(gx - sx, gy - sy) < 1e-6 and abs(math.remainder(gh - sh, math.tau)) < 1e-6:
+        raise ScenarioError("problem.goal", "equals the start: there is nothing to plan")
     footprint = FormationFootprint(scenario.formation, settings, scenario.obstacles, bounds, scenario.height_m)
     shape = _shape(settings)
     for which, pose in (("start", problem.start), ("goal", problem.goal)):
@@ -228,8 +231,9 @@ def _diagnose(scenario: Scenario, problem: PlanningProblem, settings: PlannerSet
     except PlanningError:
         return reason
     return (
-        f"{reason}; load_length_m: the same robots without the rod get through, so the formation with a "
-        f"{scenario.load_length_m} m rod may not fit between the obstacles"
+        f"{reason}; load_length_m: the same robots without the rod got through in a second search, so "
+        f"either the formation with a {scenario.load_length_m} m rod does not fit between the obstacles "
+        f"or the search needs more time (planner.time_limit_s = {settings.time_limit_s} s)"
     )
 
 

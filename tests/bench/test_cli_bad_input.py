@@ -29,6 +29,7 @@ CASES = [
     ("+bogus=1", "bogus"),  # '+' adds a key the harness never reads
     ("+sim.rendr=true", "sim.rendr"),
     ("++bogus=1", "bogus"),
+    ("scenario=doorway planner=prm scenario.problem.goal=[1.0,1.0,90.0]", "scenario.problem.goal"),
     ("sim=hardware hardware=emulated +hardware.robots.robot1.devce_id=5", "hardware.robots.robot1.devce_id"),
 ]
 
@@ -97,6 +98,13 @@ def test_hardware_check_pings_the_emulated_devices(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.count("OpenCR") == 2 and "ok" in proc.stdout
     assert not (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_a_planner_for_a_given_path_warns(tmp_path):
+    proc = _bench("sim=kinematic", "scenario=s_curve", "planner=rrtconnect", "max_duration_s=0.5", "log_mcap=false",
+                  cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: planner=rrtconnect has no effect: scenario s_curve gives its path" in proc.stderr
 
 
 def test_a_hardware_choice_without_the_hardware_sim_warns(tmp_path):

@@ -61,7 +61,7 @@ def test_load_length_that_does_not_fit(doorway, prm):
     doorway["obstacles"][1]["polygon"] = [[2.9, 2.9], [3.1, 2.9], [3.1, 5.0], [2.9, 5.0]]
     prm.update(max_roadmap_vertices=300, time_limit_s=60.0)
     err = _raises(PlanningError, doorway, prm)
-    assert "load_length_m" in str(err) and "may not fit" in str(err)
+    assert "load_length_m" in str(err) and "does not fit" in str(err) and "planner.time_limit_s" in str(err)
 
 
 @pytest.mark.parametrize(
