@@ -88,9 +88,9 @@ def markdown_table(all_runs: Sequence[Runs]) -> str:
     """The summary table in Markdown."""
     head = (
         "| world | planner | solved | time median [s] | time max [s] | whole call median [s] "
-        "| length median [m] | states median | min clearance [m] |"
+        "| length median [m] | length max [m] | states median | min clearance [m] |"
     )
-    rows = [head, "|" + "---|" * 9]
+    rows = [head, "|" + "---|" * 10]
     for r in all_runs:
 
         def med(xs: list[float], fmt: str) -> str:
@@ -99,8 +99,9 @@ def markdown_table(all_runs: Sequence[Runs]) -> str:
         rows.append(
             f"| {r.world} | {r.planner} | {r.solved}/{r.attempts} ({100.0 * r.solved / max(r.attempts, 1):.0f} %) "
             f"| {med(r.search_s, '.3f')} | {max(r.search_s) if r.search_s else float('nan'):.3f} "
-            f"| {med(r.total_s, '.3f')} | {med(r.length_m, '.2f')} | {med([float(s) for s in r.states], '.0f')} "
-            f"| {min(r.clearance_m) if r.clearance_m else float('nan'):.3f} |"
+            f"| {med(r.total_s, '.3f')} | {med(r.length_m, '.2f')} "
+            f"| {max(r.length_m) if r.length_m else float('nan'):.2f} | {med([float(s) for s in r.states], '.0f')} "
+            f"| {min(r.clearance_m) if r.clearance_m else float('nan'):.4f} |"
         )
     return "\n".join(rows)
 
@@ -114,12 +115,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.add_argument("--worlds", default=",".join(WORLDS), help=f"comma-separated (default {','.join(WORLDS)})")
     parser.add_argument("--time-limit", type=float, default=None, help="override planner.time_limit_s [s]")
+    parser.add_argument("--improve-fraction", type=float, default=None, help="override planner.improve_fraction (PRM)")
     parser.add_argument("--failures", action="store_true", help="list the reason of every failed run")
     args = parser.parse_args(argv)
     if args.seeds < 1:
         print("--seeds: must be >= 1", file=sys.stderr)
         return 2
     overrides = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
+    if args.improve_fraction is not None:
+        overrides["improve_fraction"] = args.improve_fraction
     all_runs = []
     try:
         for world in [w for w in args.worlds.split(",") if w]:
