@@ -48,13 +48,8 @@ def sweep_points(overrides: Sequence[str]) -> list[list[str]]:
     Raises:
         ConfigError: An override cannot be parsed.
     """
-    parser = OverridesParser.create()
-    try:
-        parsed = parser.parse_overrides(list(overrides))
-    except HydraException as exc:
-        raise ConfigError("command line", _first_line(str(exc))) from None
     choices: list[list[str]] = []
-    for ov in parsed:
+    for ov in _parse(overrides):
         key = ov.get_key_element()
         if ov.is_sweep_override():
             values = [str(v) for v in ov.sweep_string_iterator()]
@@ -74,6 +69,7 @@ def sweep_points(overrides: Sequence[str]) -> list[list[str]]:
 #: Subtrees whose keys are optional and checked by their own builder (`hardware.hardware_config`
 #: rejects a misspelt per-robot key), so a ``+key`` there is not refused here.
 OPEN_SUBTREES = ("hardware.",)
+_ABSENT = object()  # what OmegaConf.select returns for a key the config lacks
 
 
 def multirun_flags(argv: Sequence[str]) -> list[str]:
@@ -115,11 +111,7 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
 
 def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
     """A sweep needs ``-m``; ``+key=value`` / ``++key=value`` must name a group or a key the config has."""
-    parser = OverridesParser.create()
-    try:
-        parsed = parser.parse_overrides(list(overrides))
-    except HydraException as exc:
-        raise ConfigError("command line", _first_line(str(exc))) from None
+    parsed = _parse(overrides)
     for ov in parsed:
         if ov.is_sweep_override() and not multirun:
             why = f"is a sweep ({ov.input_line}); run it with -m (--multirun), or give one value"
@@ -135,7 +127,12 @@ def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
             raise ConfigError(key, why)
 
 
-_ABSENT = object()
+def _parse(overrides: Sequence[str]) -> list:
+    """Hydra's parse of ``overrides``; a syntax error becomes a one-line `ConfigError`."""
+    try:
+        return OverridesParser.create().parse_overrides(list(overrides))
+    except HydraException as exc:
+        raise ConfigError("command line", _first_line(str(exc))) from None
 
 
 def _key_root(override: str) -> str:
