@@ -163,8 +163,8 @@ class HardwareBackend:
         self.lifecycle.require(LifecycleState.ACTIVE, "deactivate")
         if self._watchdog is not None:
             self._watchdog.stop()
-        report = self._run_safe_stop(reason)
         with self._io_lock:
+            report = safe_stop(self.ios, reason)  # an orderly stop, not a fault's: no safe_stop_report
             self._release_bases()
         self.lifecycle.transition("deactivate")
         self._event(f"deactivated: {report.summary()}")
