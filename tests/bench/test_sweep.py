@@ -26,14 +26,20 @@ def test_sweep_gathers_one_row_per_trial_and_prints_a_summary(tmp_path):
     assert table["git_commit"].notna().all()
 
 
-def test_sweep_through_submitit_local(tmp_path):
-    """The cluster launcher path (submitit; SLURM on a cluster) runs here with its local executor."""
+def _launcher_sweep(tmp_path, launcher: str) -> tuple[subprocess.CompletedProcess, object]:
+    """PNG and RRT in the kinematic world through Hydra launcher ``launcher``; (process, sweep dir)."""
     sweep = tmp_path / "sweep"
     proc = subprocess.run(
-        [sys.executable, "-m", "bench", "-m", "hydra/launcher=submitit_local", "method=png,rrt", "sim=kinematic",
+        [sys.executable, "-m", "bench", "-m", f"hydra/launcher={launcher}", "method=png,rrt", "sim=kinematic",
          "log_mcap=false", f"hydra.sweep.dir={sweep}"],
         capture_output=True, text=True, timeout=600, cwd=tmp_path,
     )
+    return proc, sweep
+
+
+def test_sweep_through_submitit_local(tmp_path):
+    """The cluster launcher path (submitit; SLURM on a cluster) runs here with its local executor."""
+    proc, sweep = _launcher_sweep(tmp_path, "submitit_local")
     assert proc.returncode == 0, proc.stderr
     table = pd.read_parquet(sweep / "results.parquet")
     assert sorted(table["method"]) == ["png", "rrt"] and table["reached_goal"].all()
@@ -48,11 +54,6 @@ def test_sweep_through_the_ray_launcher(tmp_path):
 
     if importlib.util.find_spec("hydra_plugins.hydra_ray_launcher") is None:
         pytest.skip("the cluster extra (hydra-ray-launcher) is not installed: pip install -e '.[cluster]'")
-    sweep = tmp_path / "sweep"
-    proc = subprocess.run(
-        [sys.executable, "-m", "bench", "-m", "hydra/launcher=ray", "method=png,rrt", "sim=kinematic",
-         "log_mcap=false", f"hydra.sweep.dir={sweep}"],
-        capture_output=True, text=True, timeout=600, cwd=tmp_path,
-    )
+    proc, sweep = _launcher_sweep(tmp_path, "ray")
     assert proc.returncode == 0, proc.stderr
     assert len(pd.read_parquet(sweep / "results.parquet")) == 2
