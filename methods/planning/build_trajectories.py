@@ -164,7 +164,7 @@ def _plan(
     footprint = _problem_footprint(scenario, problem, settings)
     bounds = scenario.bounds
     shape = _shape(settings)
-    turn_radius = settings.min_turn_radius_m + 0.5 * scenario.load_length_m
+    turn_radius = footprint.turn_radius_m
     try:
         polygons = [o.polygon for o in scenario.obstacles]
         planner = OmplPlanner(settings, footprint, bounds, turn_radius, polygons)
@@ -225,7 +225,7 @@ def _diagnose(scenario: Scenario, problem: PlanningProblem, settings: PlannerSet
     if not (footprint.valid(np.array([problem.start])) and footprint.valid(np.array([problem.goal]))):
         return reason
     polygons = [o.polygon for o in scenario.obstacles]
-    probe = OmplPlanner(settings, footprint, world_bounds, settings.min_turn_radius_m + 5e-4, polygons)
+    probe = OmplPlanner(settings, footprint, world_bounds, footprint.turn_radius_m, polygons)
     try:
         probe.solve(problem.start, problem.goal, seed)
     except PlanningError:

@@ -47,6 +47,12 @@ class DubinsMotionValidator(ob.MotionValidator):
 
     def __init__(self, si: ob.SpaceInformation, footprint: FormationFootprint, radius_m: float, step_m: float):
         super().__init__(si)
+        # the footprint's between-checks margin holds for its own step and turn radius only
+        if step_m > footprint.settings.motion_check_step_m or radius_m < footprint.turn_radius_m - 1e-12:
+            raise ValueError(
+                f"motions checked every {step_m} m at radius {radius_m} m; the footprint keeps its clearance "
+                f"for steps <= {footprint.settings.motion_check_step_m} m, radius >= {footprint.turn_radius_m} m"
+            )
         self.footprint = footprint
         self.radius_m = radius_m
         # Along the path the heading turns by ds / R, moving a point at the lever by lever * ds / R.

@@ -28,6 +28,16 @@ class FormationFootprint:
     plus half the gap, which bounds every point between them; a box's centre must be outside
     the obstacles and no obstacle vertex inside a box. Rod points covered by a disc are dropped.
 
+    The clearance holds along whole motions, not only at the poses checked: a motion is checked at
+    poses between which no footprint point travels more than s = ``motion_check_step_m``, and each
+    point there keeps ``sqrt((need + 2 h)^2 + (s / 2)^2)`` from the obstacles and ``need + 2 h`` from
+    the bounds, h = s^2 / (8 R) the most a point's path between two checks bows away from the
+    chord (R = `turn_radius_m`). If two checked positions p1, p2 of a point keep the first
+    distance from the nearest obstacle point o of any position p between them, then (weighting
+    |p1 - o|^2 and |p2 - o|^2 by the other chord piece) |p - o| >= need. This asks a few
+    millimetres more at the checked poses (3.1 mm for a disc, 7.5 mm for a rod or box-outline point
+    at the defaults).
+
     A signed distance field on a grid over the bounds answers most queries: the distance to
     the obstacles changes by at most the distance moved, so a point is surely clear, or surely
     not, when the value at its nearest node is beyond the required distance by more than half
@@ -62,6 +72,8 @@ class FormationFootprint:
         rod_polys = [p for p, t in zip(polys, tall, strict=True) if t]
         rod_field = 0 if len(rod_polys) == len(polys) else 1
         self._vertices = [tuple(v) for p in polys for v in p]
+        step = settings.motion_check_step_m
+        self.between_checks_bow_m = step * step / (8.0 * self.turn_radius_m)
         self._build_points(settings, formation, sample_step_m, rod_field)
         cap = float(np.max(self._need)) + 0.1
         self._fields = [_DistanceField(_EdgeSet(polys), bounds, grid_nodes, polys, cap)]
@@ -118,6 +130,10 @@ class FormationFootprint:
                 pts.append((q[0], q[1], c + margin, rod_field, math.nan if cover >= 0.0 else c))
                 robot_rows.append(False)
         arr = np.array(pts, dtype=float)
+        # what keeps the clearance between two checked poses of a motion (see the class docstring)
+        bow2, half_step = 2.0 * self.between_checks_bow_m, 0.5 * s.motion_check_step_m
+        arr[:, 2] = np.where(arr[:, 2] > 0.0, np.hypot(arr[:, 2] + bow2, half_step), arr[:, 2])
+        arr[:, 4] += bow2
         self._bx, self._by, self._need = arr[:, 0], arr[:, 1], arr[:, 2]
         self._field_of = arr[:, 3].astype(int)
         self._bounds_need = arr[:, 4]
@@ -127,6 +143,11 @@ class FormationFootprint:
         self._reach = max(float(np.max(np.hypot(self._bx, self._by))), 0.5 * length)
         if s.footprint == "disc":
             self._reach = max(self._reach, float(np.max(np.hypot(centres[:, 0], centres[:, 1]))))
+
+    @property
+    def turn_radius_m(self) -> float:
+        """Smallest turn radius of the load centre in [m]: the ends' ``min_turn_radius_m`` plus half the rod."""
+        return self.settings.min_turn_radius_m + 0.5 * self.formation.load_length_m
 
     @property
     def lever_m(self) -> float:

@@ -37,7 +37,8 @@ class PlannerSettings:
         robot_width_m: Box footprint side across the robot's heading in [m] (0.306 m).
         footprint_offset_m: Distance of the footprint centre behind the rod end along the robot's
             heading in [m] (0: the footprint is centred on the end effector).
-        motion_check_step_m: Longest motion of the load centre checked as one step in [m].
+        motion_check_step_m: Longest travel of any footprint point between two poses checked along a
+            motion in [m]; the footprint keeps ``clearance_m`` between them too (`FormationFootprint`).
         wall_aligned_fraction: Share of roadmap samples heading along the nearest wall (the rest
             have uniform headings); see `WallAlignedSampler`.
         improve_fraction: PRM: after the first solution the roadmap grows by this share of its

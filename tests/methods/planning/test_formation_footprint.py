@@ -92,3 +92,50 @@ def test_bounds_are_walls():
 def test_no_obstacles_no_bounds():
     fp = FormationFootprint(Formation("tandem", 0.65), PlannerSettings(), (), None, 0.2)
     assert fp.valid_pose(100.0, -50.0, 1.0) and fp.valid(np.zeros((5, 3)))
+
+
+def test_a_valid_motion_keeps_the_clearance_between_its_checked_poses():
+    """A robot's disc passing an obstacle's corner midway between two checked poses: no dip below clearance_m.
+
+    Swept across the offsets at which the corner comes closest to the clearance: wherever the
+    motion validator accepts the motion, the motion sampled every millimetre keeps the clearance.
+    """
+    from ompl import base as ob
+
+    from methods.planning.dubins_motion_validator import DubinsMotionValidator
+    from methods.planning.dubins_path import shortest_dubins
+
+    settings = PlannerSettings(clearance_m=0.05)
+    formation = Formation("side_by_side", 0.65)
+    start, goal = (0.0, 0.0, 0.0), (1.2, 0.0, 0.0)
+    probe = FormationFootprint(formation, settings, (), None, 0.2)
+    validator = DubinsMotionValidator(ob.SpaceInformation(ob.SE2StateSpace()), probe, probe.turn_radius_m, 0.06)
+    spacing = 1.2 / math.ceil(1.2 / validator.path_step_m - 1e-12)
+    corner_x = 10.5 * spacing  # midway between two checked poses
+    side = formation.end_points(np.array([start]))[:, 0, 1].max()  # the end on the +y side
+    accepted = 0
+    for gap in np.arange(0.045, 0.056, 0.0002):
+        y = side + settings.robot_radius_m + gap  # the corner's least distance from the disc
+        obstacle = Obstacle(np.array([[corner_x, y], [corner_x + 1, y + 1], [corner_x, y + 2], [corner_x - 1, y + 1]]), 1.0)
+        fp = FormationFootprint(formation, settings, (obstacle,), None, 0.2)
+        validator.footprint = fp
+        validator.lengths.clear()
+        if not math.isfinite(validator.forward_length(start, goal)):
+            continue
+        accepted += 1
+        dense = shortest_dubins(start, goal, probe.turn_radius_m).sample(1e-3)[:, :3]
+        assert _reference(settings, dense, obstacles=(obstacle,), bounds=None).min() >= settings.clearance_m - 1e-12, gap
+    assert accepted >= 10  # the sweep reaches the offsets the validator accepts
+
+
+def test_a_validator_checking_coarser_than_its_footprint_is_refused():
+    from ompl import base as ob
+
+    from methods.planning.dubins_motion_validator import DubinsMotionValidator
+
+    fp = FormationFootprint(Formation("side_by_side", 0.65), PlannerSettings(), (), None, 0.2)
+    si = ob.SpaceInformation(ob.SE2StateSpace())
+    with pytest.raises(ValueError, match="steps <= 0.06 m"):
+        DubinsMotionValidator(si, fp, fp.turn_radius_m, 0.1)
+    with pytest.raises(ValueError, match="radius >= 0.625 m"):
+        DubinsMotionValidator(si, fp, 0.5, 0.06)

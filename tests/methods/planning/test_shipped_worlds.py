@@ -64,6 +64,8 @@ def check_trajectories(scenario, planner, planned):
         closest = closest_approach(w, headings, shape, planned.obstacles, planned.bounds, scenario["height_m"])
         assert closest.clearance_m > 0.0, closest.describe()
         assert closest.clearance_m >= planned.metrics["min_clearance_m"] - 1e-12
+        # between the planner's checked poses too: the re-check resamples the path every 5 cm
+        assert planned.metrics["min_clearance_m"] >= planner["clearance_m"] - 1e-12, closest.describe()
         m = planned.metrics
         assert m["planning_time_s"] > 0 and m["roadmap_vertices"] >= 2 and m["path_length_m"] > 0
         assert m["path_length_m"] >= math.dist(start[:2], goal[:2])
