@@ -8,6 +8,7 @@ robot1 is blue and robot2 orange throughout, as in the Foxglove scene.
 from __future__ import annotations
 
 import functools
+import math
 import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -128,12 +129,23 @@ def _row_panels(titles: Sequence[str], *, sharey: str = "col", panel_height_in: 
     return fig, axes
 
 
+#: Characters of legend text that fit one row of the column width at the legend's font size.
+_LEGEND_ROW_CHARS = 66
+#: Characters' worth of width a legend entry takes besides its label (handle and spacing).
+_LEGEND_ENTRY_CHARS = 6
+
+
 def _top_legend(fig: Figure, handles: list, labels: list[str], *, fixed_layout: bool = False) -> None:
-    """A one-row legend above the panels (inside the figure's top margin for fixed layouts)."""
+    """A legend above the panels (inside the figure's top margin for fixed layouts).
+
+    One row when the labels fit the column width, else two (a wider legend is cut at the edges).
+    """
+    text = sum(len(re.sub(r"\$[^$]*\$", "xx", label)) + _LEGEND_ENTRY_CHARS for label in labels)
+    ncol = len(labels) if text <= _LEGEND_ROW_CHARS else math.ceil(len(labels) / 2)
     if fixed_layout:
-        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 1.0), ncol=len(labels))
+        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 1.0), ncol=ncol)
     else:
-        fig.legend(handles, labels, loc="outside upper center", ncol=len(labels))
+        fig.legend(handles, labels, loc="outside upper center", ncol=ncol)
 
 
 def _two_titles(ax: plt.Axes, left: str, right: str) -> None:
@@ -214,7 +226,7 @@ def load_length_figure(runs: Sequence[RunData], rod_length_m: float, colours: di
     if any_stop:
         handles.append(Patch(color=_STOP_GREY))
         labels.append("sync stop")
-    fig.legend(handles, labels, loc="outside upper center", ncol=len(labels))
+    _top_legend(fig, handles, labels)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
 

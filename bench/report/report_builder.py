@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from bench.report import figures
+from bench.report import figures, paired_comparison
 from bench.report.run_data import RunData, load_run, log_cut_note, resolve_run_dir
 from bench.report.tables import (
     METRICS,
@@ -45,8 +45,10 @@ class Report:
         trials: Number of trials in the table.
         failed: Number of failed trials.
         seed_shown: Seed of the runs in the per-run figures (``None`` without figures).
+        reference: Method the paired comparison is against (``None`` without one).
         notes: Things the reader should know (skipped figures, missing time series).
         summary: The per-group table that was rendered.
+        comparison: The paired comparison that was rendered (empty without one).
     """
 
     out_dir: Path
@@ -54,6 +56,8 @@ class Report:
     trials: int = 0
     failed: int = 0
     seed_shown: int | None = None
+    reference: str | None = None
+    comparison: pd.DataFrame | None = None
     notes: list[str] = field(default_factory=list)
     summary: pd.DataFrame | None = None
 
@@ -65,8 +69,9 @@ def build_report(
     seed: int | None = None,
     include_failed: bool = False,
     formats: Sequence[str] = ("png", "pdf"),
+    reference: str | None = None,
 ) -> Report:
-    """Write ``results.md``, ``results.tex``, the per-trial table and the figures of a sweep, a table or one run.
+    """Write ``results.md``, ``results.tex`` (and ``comparison.tex``), the per-trial table and the figures.
 
     Args:
         source: Sweep directory (Hydra multirun dir, with ``rows/`` or numbered run dirs), a run
@@ -76,6 +81,8 @@ def build_report(
             every group has a successful run (else the smallest seed).
         include_failed: Average the table over failed trials too.
         formats: Figure file formats.
+        reference: Method the others are compared with seed by seed (`paired_comparison`);
+            by default ``png`` if the sweep has it, else the first method in the paper's order.
 
     Raises:
         NoResultsError: ``source`` holds no trial results.
@@ -107,10 +114,12 @@ def build_report(
         more = f" and {len(table) - 3} more" if len(table) > 3 else ""
         raise NoResultsError(source, "no finished trial: every run ended before writing metrics.json: "
                                      + "; ".join(notes) + more)
+    columns = group_columns(table)
+    notes: list[str] = []
+    chosen_reference, comparison = _comparison(table, columns, reference, notes, source)
     out = Path(out_dir) if out_dir is not None else base / "report"
     out.mkdir(parents=True, exist_ok=True)
-    report = Report(out_dir=out, trials=len(table))
-    columns = group_columns(table)
+    report = Report(out_dir=out, trials=len(table), reference=chosen_reference, comparison=comparison, notes=notes)
     summary = summarise(table, columns, include_failed=include_failed)
     report.summary = summary
     failed = failures(table, columns)
@@ -147,11 +156,38 @@ def build_report(
     md.write_text(_markdown(table, columns, summary, failed, report, include_failed, base))
     tex = out / "results.tex"
     tex.write_text(to_latex(summary, columns, caption=_caption(include_failed, table)))
-    report.files = [md, tex, table_csv, table_parquet, *report.files]
+    written = [md, tex]
+    if report.comparison is not None and not report.comparison.empty and report.reference is not None:
+        paired_tex = out / "comparison.tex"
+        paired_tex.write_text(paired_comparison.to_latex(report.comparison, columns, report.reference))
+        written.append(paired_tex)
+    report.files = [*written, table_csv, table_parquet, *report.files]
     return report
 
 
 # --- helpers -----------------------------------------------------------------------------------------
+
+
+def _comparison(table: pd.DataFrame, columns: Sequence[str], reference: str | None,
+                notes: list[str], source: Path) -> tuple[str | None, pd.DataFrame]:
+    """The paired comparison against ``reference`` (or the default), with a note when there is none.
+
+    Raises:
+        ResultsError: ``reference`` was given but no trial ran that method.
+    """
+    methods = [str(m) for m in table["method"].dropna().unique()] if "method" in table.columns else []
+    if reference is not None and reference not in methods:
+        raise ResultsError(source, f"no trial of method {reference!r} to compare with (--reference); "
+                                   f"methods here: {', '.join(methods) or 'none recorded'}")
+    if reference is None:
+        if len(methods) < 2 or "seed" not in table.columns:
+            return None, pd.DataFrame()
+        reference = "png" if "png" in methods else order_groups([(m,) for m in methods], ["method"])[0][0]
+    comparison = paired_comparison.compare_paired(table, columns, reference)
+    if comparison.empty:
+        notes.append(f"paired comparison: no seed on which another method and {reference!r} both succeeded")
+    return reference, comparison
+
 
 
 def _label(key: tuple, columns: Sequence[str]) -> str:
@@ -295,6 +331,19 @@ def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame
         "",
         to_markdown(summary, columns),
     ]
+    if report.comparison is not None and not report.comparison.empty and report.reference is not None:
+        ref = method_label(report.reference)
+        lines += [
+            f"## Paired comparison with {ref}",
+            "",
+            f"Each method against {ref} on the seeds both ran successfully: the mean of the per-seed "
+            "differences (method − reference), a percentile bootstrap 95 % interval of that mean (10 000 "
+            "resamples), and the two-sided Wilcoxon signed-rank p-value, also Holm-adjusted over this table. "
+            "*exact*: neither method varies over the seeds, so the difference is one number and there is "
+            "nothing to test.",
+            "",
+            paired_comparison.to_markdown(report.comparison, columns, report.reference),
+        ]
     if len(failed):
         lines += ["## Failed trials", "", "| " + " | ".join([*columns, "seed", "reason", "run"]) + " |",
                   "|" + "|".join(["--"] * (len(columns) + 3)) + "|"]

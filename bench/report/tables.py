@@ -27,6 +27,8 @@ __all__ = [
     "order_groups",
     "success_mask",
     "summarise",
+    "tex_escape",
+    "tex_powers",
     "to_latex",
     "to_markdown",
 ]
@@ -213,14 +215,15 @@ def to_markdown(summary: pd.DataFrame, columns: Sequence[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _tex_escape(text: str) -> str:
+def tex_escape(text: str) -> str:
+    """``text`` with LaTeX's special characters escaped."""
     for char, repl in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("_", r"\_"), ("#", r"\#"),
                        ("$", r"\$"), ("{", r"\{"), ("}", r"\}")):
         text = text.replace(char, repl)
     return text
 
 
-def _tex_powers(text: str) -> str:
+def tex_powers(text: str) -> str:
     r"""``3.3e-13`` as ``3.3\times10^{-13}``: an ``e`` in math mode would typeset as a variable."""
     return re.sub(r"(\d(?:\.\d+)?)e([+-]?)0*(\d+)", lambda m: f"{m[1]}\\times10^{{{m[2].lstrip('+')}{m[3]}}}", text)
 
@@ -229,11 +232,11 @@ def to_latex(summary: pd.DataFrame, columns: Sequence[str], *, caption: str, lab
     r"""The summary as a LaTeX ``table`` with a booktabs ``tabular`` (needs ``\usepackage{booktabs}``)."""
     metrics = _present(summary)
     spec = "l" * len(columns) + "r" * (1 + len(metrics))
-    headers = [_tex_escape(c) for c in columns] + ["success"] + [m.latex for m in metrics]
+    headers = [tex_escape(c) for c in columns] + ["success"] + [m.latex for m in metrics]
     lines = [
         r"\begin{table*}[t]",
         r"  \centering",
-        f"  \\caption{{{_tex_escape(caption)}}}",
+        f"  \\caption{{{tex_escape(caption)}}}",
         f"  \\label{{{label}}}",
         f"  \\begin{{tabular}}{{{spec}}}",
         r"    \toprule",
@@ -241,10 +244,10 @@ def to_latex(summary: pd.DataFrame, columns: Sequence[str], *, caption: str, lab
         r"    \midrule",
     ]
     for _, row in summary.iterrows():
-        cells = [_tex_escape(v) for v in _group_label(row, columns)]
+        cells = [tex_escape(v) for v in _group_label(row, columns)]
         cells.append(f"{row['successes']}/{row['trials']}")
         for m in metrics:
-            text = _tex_powers(_cell(row, m, r" \pm "))
+            text = tex_powers(_cell(row, m, r" \pm "))
             cells.append(f"${text}$" if text != "–" else "--")
         lines.append("    " + " & ".join(cells) + r" \\")
     lines += [r"    \bottomrule", r"  \end{tabular}", r"\end{table*}"]

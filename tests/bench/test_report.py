@@ -220,8 +220,24 @@ def test_a_group_keeps_its_colour_when_another_is_missing_from_a_figure():
 
 
 def test_latex_writes_small_numbers_as_powers_of_ten():
-    from bench.report.tables import _tex_powers
+    from bench.report.tables import tex_powers
 
-    assert _tex_powers(r"3.3e-13 \pm 2.4e-15") == r"3.3\times10^{-13} \pm 2.4\times10^{-15}"
-    assert _tex_powers(r"2.83 \pm 0") == r"2.83 \pm 0"
-    assert _tex_powers("1.5e+03") == r"1.5\times10^{3}"
+    assert tex_powers(r"3.3e-13 \pm 2.4e-15") == r"3.3\times10^{-13} \pm 2.4\times10^{-15}"
+    assert tex_powers(r"2.83 \pm 0") == r"2.83 \pm 0"
+    assert tex_powers("1.5e+03") == r"1.5\times10^{3}"
+
+
+def test_the_load_length_legend_stays_inside_the_figure(sweep):
+    """Three legend entries (l(t), l0, sync stop) are wider than a column: they wrap instead of being cut."""
+    from bench.report import figures
+    from bench.report.run_data import load_run
+
+    run_dirs = sorted(p.parent for p in sweep.rglob("timeseries.parquet"))
+    runs = [load_run(d, label=d.name, key=(d.name,), seed=0, success=True) for d in run_dirs[:3]]
+    assert any(r.series.filter(like="_stopped").to_numpy().any() for r in runs)  # the grey entry is there
+    fig = figures.load_length_figure(runs, 0.65)
+    fig.canvas.draw()
+    box = fig.legends[0].get_window_extent()
+    width = fig.bbox.width
+    assert len(fig.legends[0].get_texts()) == 3
+    assert box.x0 >= 0 and box.x1 <= width, (box, width)

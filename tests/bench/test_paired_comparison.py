@@ -1,0 +1,113 @@
+"""The paired comparison over seeds: pairing, the statistics themselves, and how the report shows them."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from bench.report import build_report
+from bench.report.__main__ import main as report_main
+from bench.report.paired_comparison import compare_paired, holm_adjust, to_latex, to_markdown
+
+
+def _table(rows):
+    base = {"failure": None, "reached_goal": True, "load_length_error_rms_m": 1e-3, "duration_s": 40.0}
+    return pd.DataFrame([{**base, **r} for r in rows])
+
+
+def _random_sweep(n=10, shift=0.0004):
+    """png deterministic, rrt random and worse by ``shift`` m RMS load-length error on average."""
+    rng = np.random.default_rng(3)
+    rows = []
+    for seed in range(n):
+        rows.append({"method": "png", "seed": seed, "load_length_error_rms_m": 1e-3})
+        rows.append({"method": "rrt", "seed": seed, "load_length_error_rms_m": 1e-3 + shift + rng.normal(0, 1e-4)})
+        rows.append({"method": "mpc", "seed": seed, "load_length_error_rms_m": 3e-3})
+    return _table(rows)
+
+
+def test_differences_interval_and_test_are_the_textbook_ones():
+    table = _random_sweep()
+    out = compare_paired(table, ["method"], "png", resamples=4000, seed=1)
+    rrt = out[(out["method"] == "rrt") & (out["column"] == "load_length_error_rms_m")].iloc[0]
+    d = 1e3 * (table[table.method == "rrt"]["load_length_error_rms_m"].to_numpy() - 1e-3)  # in mm
+    assert rrt["pairs"] == 10
+    assert rrt["mean_diff"] == pytest.approx(d.mean())
+    assert rrt["ci_low"] < d.mean() < rrt["ci_high"]
+    # the bootstrap interval is about the t interval for this well-behaved sample
+    half = stats.t.ppf(0.975, 9) * d.std(ddof=1) / math.sqrt(10)
+    assert rrt["ci_high"] - rrt["ci_low"] == pytest.approx(2 * half, rel=0.3)
+    assert rrt["p_value"] == pytest.approx(stats.wilcoxon(d).pvalue)
+    assert not rrt["exact"]
+    # both deterministic: the difference is exact and there is nothing to test
+    mpc = out[(out["method"] == "mpc") & (out["column"] == "load_length_error_rms_m")].iloc[0]
+    assert mpc["exact"] and mpc["mean_diff"] == pytest.approx(2.0) and math.isnan(mpc["p_value"])
+    assert math.isnan(mpc["p_holm"])
+    # the reference is not compared with itself
+    assert set(out["method"]) == {"rrt", "mpc"}
+
+
+def test_only_seeds_both_methods_finished_are_paired():
+    table = _random_sweep()
+    table.loc[(table.method == "rrt") & (table.seed == 2), "failure"] = "time limit"
+    table.loc[(table.method == "png") & (table.seed == 5), "reached_goal"] = False
+    table = table[~((table.method == "png") & (table.seed == 7))]  # never ran
+    out = compare_paired(table, ["method"], "png")
+    assert set(out[out.method == "rrt"]["pairs"]) == {7}
+
+
+def test_groups_are_paired_within_the_same_other_choices():
+    rows = []
+    for sync, offset in (("stop_and_sync", 0.0), ("speed_scaling", 0.01)):
+        for seed in range(4):
+            rows.append({"method": "png", "sync": sync, "seed": seed, "duration_s": 40.0 + offset})
+            rows.append({"method": "rrt", "sync": sync, "seed": seed, "duration_s": 42.0 + offset + 0.1 * seed})
+    out = compare_paired(_table(rows), ["method", "sync"], "png")
+    durations = out[out.column == "duration_s"].set_index("sync")["mean_diff"]
+    # without the pairing by sync, speed_scaling's rrt would be compared with both png rows
+    assert durations["stop_and_sync"] == pytest.approx(2.15)
+    assert durations["speed_scaling"] == pytest.approx(2.15)
+
+
+def test_equal_methods_are_not_significant():
+    rows = [{"method": m, "seed": s, "load_length_error_rms_m": v}
+            for s, v in enumerate(np.random.default_rng(0).uniform(1e-3, 2e-3, 12)) for m in ("png", "rrt")]
+    out = compare_paired(_table(rows), ["method"], "png")
+    row = out[out.column == "load_length_error_rms_m"].iloc[0]
+    assert row["mean_diff"] == 0.0 and row["p_value"] == 1.0 and row["ci_low"] == row["ci_high"] == 0.0
+
+
+def test_holm_is_step_down_and_monotone():
+    p = np.array([0.01, 0.04, math.nan, 0.03, 0.2])
+    # sorted 0.01, 0.03, 0.04, 0.2 with m = 4: 0.04, 0.09, 0.09 (monotone), 0.2
+    np.testing.assert_allclose(holm_adjust(p), [0.04, 0.09, math.nan, 0.09, 0.2])
+    assert holm_adjust(np.array([0.5, 0.6]))[1] == 1.0  # capped at 1
+
+
+def test_tables_render_exact_rows_without_a_test():
+    out = compare_paired(_random_sweep(), ["method"], "png")
+    md = to_markdown(out, ["method"], "png")
+    assert "| RRT sampling | RMS Δl [mm] | 10 |" in md
+    assert "| SLQ MPC | RMS Δl [mm] | 10 | +2 | exact | – | – |" in md
+    tex = to_latex(out, ["method"], "png")
+    assert tex.count(r"\toprule") == tex.count(r"\bottomrule") == 1 and tex.count("{") == tex.count("}")
+    assert r"RMS $\Delta l$ [mm]" in tex and "exact & -- & --" in tex
+
+
+def test_the_report_shows_the_comparison_and_refuses_an_unknown_reference(tmp_path, capsys):
+    table = _random_sweep()
+    path = tmp_path / "results.parquet"
+    table.to_parquet(path)
+    report = build_report(path, formats=())
+    md = (tmp_path / "report" / "results.md").read_text()
+    assert report.reference == "png" and "## Paired comparison with PNG" in md
+    assert (tmp_path / "report" / "comparison.tex").exists()
+    assert report_main([str(path), "--reference", "mpc", "--formats", ""]) == 0
+    assert "## Paired comparison with SLQ MPC" in (tmp_path / "report" / "results.md").read_text()
+    capsys.readouterr()
+    assert report_main([str(path), "--reference", "slq", "--out", str(tmp_path / "bad")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no trial of method 'slq'" in err[0] and "png, rrt, mpc" in err[0]
+    assert not (tmp_path / "bad").exists()  # nothing written for a bad option
