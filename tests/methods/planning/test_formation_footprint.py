@@ -116,7 +116,8 @@ def test_a_valid_motion_keeps_the_clearance_between_its_checked_poses():
     accepted = 0
     for gap in np.arange(0.045, 0.056, 0.0002):
         y = side + settings.robot_radius_m + gap  # the corner's least distance from the disc
-        obstacle = Obstacle(np.array([[corner_x, y], [corner_x + 1, y + 1], [corner_x, y + 2], [corner_x - 1, y + 1]]), 1.0)
+        diamond = np.array([[corner_x, y], [corner_x + 1, y + 1], [corner_x, y + 2], [corner_x - 1, y + 1]])
+        obstacle = Obstacle(diamond, 1.0)
         fp = FormationFootprint(formation, settings, (obstacle,), None, 0.2)
         validator.footprint = fp
         validator.lengths.clear()
@@ -124,7 +125,8 @@ def test_a_valid_motion_keeps_the_clearance_between_its_checked_poses():
             continue
         accepted += 1
         dense = shortest_dubins(start, goal, probe.turn_radius_m).sample(1e-3)[:, :3]
-        assert _reference(settings, dense, obstacles=(obstacle,), bounds=None).min() >= settings.clearance_m - 1e-12, gap
+        closest = _reference(settings, dense, obstacles=(obstacle,), bounds=None).min()
+        assert closest >= settings.clearance_m - 1e-12, gap
     assert accepted >= 10  # the sweep reaches the offsets the validator accepts
 
 
