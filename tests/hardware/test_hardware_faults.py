@@ -230,6 +230,46 @@ def test_the_heap_is_frozen_for_the_trial_and_thawed_at_close(context, start_pos
     assert gc.get_freeze_count() == 0
 
 
+@pytest.mark.parametrize("device", ["opencr", "dynamixel", "canopen"])
+def test_the_heap_is_frozen_before_torque_on_and_the_first_counted_exchange(
+    monkeypatch, context, start_poses, start_joints, device
+):
+    """Freeze, then activate, then the first exchange the failure budget counts (the arm move of the reset).
+
+    With the freeze after the arm move, a full collection of the CLI's heap could fall in that move
+    and hold the in-process emulators' threads for 50-100 ms: one SYNC cycle (20 ms) or status
+    packet timed out before the first control period, only with the MCAP log off.
+    """
+    import gc
+
+    from hardware.hardware_backend import HardwareBackend
+    from hardware.safety.failure_budget import FailureBudget
+
+    order = []
+    real_freeze, real_activate, real_record = gc.freeze, HardwareBackend.activate, FailureBudget.record
+
+    def freeze():
+        order.append("freeze")
+        real_freeze()
+
+    def activate(self):
+        order.append("activate")
+        real_activate(self)
+
+    def record(self, ok, reason=""):
+        order.append("counted exchange")
+        return real_record(self, ok, reason)
+
+    monkeypatch.setattr(gc, "freeze", freeze)
+    monkeypatch.setattr(HardwareBackend, "activate", activate)
+    monkeypatch.setattr(FailureBudget, "record", record)
+    backend = make_backend(FAST, {"kind": "emulated", "device": device, "faults": {}}, context)
+    with backend:
+        assert backend.reset(start_poses, start_joints).failure is None
+    assert order.count("freeze") == 1
+    assert order.index("freeze") < order.index("activate") < order.index("counted exchange")
+
+
 def test_a_second_ctrl_c_during_the_exit_safe_stop_still_stops_and_closes(context, start_poses, start_joints):
     import gc
 
