@@ -16,6 +16,6 @@ robot_width_m: 0.306         # box footprint across the heading [m]
 footprint_offset_m: 0.0      # footprint centre behind the end effector [m]
 motion_check_step_m: 0.06    # largest footprint travel between two checked poses [m]
 wall_aligned_fraction: 0.5   # share of samples heading along the nearest wall (rest uniform)
-improve_fraction: 0.25       # after the first solution grow the roadmap by this share more, query again
+improve_fraction: 1.0        # after the first solution grow the roadmap by this share more, query again (0.25: half the search time, paths up to ~40 % longer on some seeds)
 simplify: true               # shortcut and smooth the path (forward motions only)
 min_turn_radius_m: 0.3       # neither end-effector path turns tighter than this [m]

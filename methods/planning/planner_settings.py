@@ -60,7 +60,7 @@ class PlannerSettings:
     footprint_offset_m: float = 0.0
     motion_check_step_m: float = 0.06
     wall_aligned_fraction: float = 0.5
-    improve_fraction: float = 0.25
+    improve_fraction: float = 1.0
     simplify: bool = True
     min_turn_radius_m: float = 0.3
 
