@@ -103,7 +103,7 @@ class DubinsMotionValidator(ob.MotionValidator):
                 valid = False
                 break
         if valid:
-            valid = self.footprint.valid(path.sample(self.path_step_m))
+            valid = self.footprint.valid(path.sample_by_piece(self.path_step_m))
         length = total if valid else math.inf
         self.lengths[key] = length
         return length

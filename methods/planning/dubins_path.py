@@ -56,6 +56,27 @@ class DubinsPath:
         n_steps = max(1, math.ceil(self.length_m / step_m - 1e-12))
         return self.at(np.linspace(0.0, self.length_m, n_steps + 1))
 
+    def sample_by_piece(self, step_m: float) -> np.ndarray:
+        """Poses along the path, each piece at equal steps no longer than ``step_m``, junctions included.
+
+        Between two consecutive poses the path is then one arc or one straight, so every point
+        fixed to the moving pose travels along a single circle or line (what the footprint's
+        clearance between checks relies on); a step across a junction could bend it.
+
+        Returns:
+            (n, 4) rows like `sample`, the start and the end included, no pose repeated.
+        """
+        r = self.radius_m
+        arc_lengths = [0.0]
+        begin = 0.0
+        for piece in self.pieces:
+            length = piece * r
+            if length > 0.0:
+                n_steps = max(1, math.ceil(length / step_m - 1e-12))
+                arc_lengths.extend((begin + length * np.arange(1, n_steps + 1) / n_steps).tolist())
+            begin += length
+        return self.at(np.minimum(np.array(arc_lengths), self.length_m))
+
     def at(self, s: np.ndarray) -> np.ndarray:
         """Poses at arc lengths ``s`` in [m] (each in [0, length_m]) as (n, 4) rows like `sample`."""
         r = self.radius_m

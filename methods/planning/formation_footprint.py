@@ -28,15 +28,18 @@ class FormationFootprint:
     plus half the gap, which bounds every point between them; a box's centre must be outside
     the obstacles and no obstacle vertex inside a box. Rod points covered by a disc are dropped.
 
-    The clearance holds along whole motions, not only at the poses checked: a motion is checked at
-    poses between which no footprint point travels more than s = ``motion_check_step_m``, and each
-    point there keeps ``sqrt((need + 2 h)^2 + (s / 2)^2)`` from the obstacles and ``need + 2 h`` from
-    the bounds, where h = s^2 / (8 R) bounds how far a point's path between two checks bows away
-    from the chord (R = `turn_radius_m`). Why: for a position p between checked positions p1, p2
-    and any obstacle point o, weighting |p1 - o|^2 and |p2 - o|^2 by the other chord piece gives
-    min(|p1 - o|, |p2 - o|)^2 <= (|p - o| + 2 h)^2 + (s / 2)^2, so |p - o| < need would have put
-    p1 or p2 too close. This asks a few millimetres more at the checked poses (3.1 mm for a disc,
-    7.5 mm for a rod or box-outline point at the defaults).
+    The clearance holds along whole motions, not only at the poses checked. The motion validator
+    checks each Dubins piece on its own (`DubinsPath.sample_by_piece`), at poses between which the
+    load centre turns by at most s / (R + lever) (s = ``motion_check_step_m``, R = `turn_radius_m`,
+    lever = `lever_m`): between two of them every footprint point moves along one circle or line,
+    travels at most s, and bows at most h = s^2 / (8 R) away from its chord. Each point at the
+    checked poses keeps ``sqrt((need + 2 h)^2 + (s / 2)^2)`` from the obstacles and ``need + 2 h``
+    from the bounds. Why: for a position p between checked positions p1, p2 and any obstacle point
+    o, weighting |p1 - o|^2 and |p2 - o|^2 by the other chord piece gives
+    min(|p1 - o|, |p2 - o|)^2 <= (|p - o| + 2 h)^2 + (s / 2)^2 (the weighted chord point lies within
+    2 h of p), so |p - o| < need would have put p1 or p2 too close. This asks a few millimetres
+    more at the checked poses (3.1 mm for a disc, 7.5 mm for a rod or box-outline point at the
+    defaults).
 
     A signed distance field on a grid over the bounds answers most queries: the distance to
     the obstacles changes by at most the distance moved, so a point is surely clear, or surely

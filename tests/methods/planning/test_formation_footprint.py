@@ -141,3 +141,44 @@ def test_a_validator_checking_coarser_than_its_footprint_is_refused():
         DubinsMotionValidator(si, fp, fp.turn_radius_m, 0.1)
     with pytest.raises(ValueError, match="radius >= 0.625 m"):
         DubinsMotionValidator(si, fp, 0.5, 0.06)
+
+
+def test_the_clearance_also_holds_across_a_junction_of_dubins_pieces():
+    """An offset footprint turns a corner where an arc meets the straight: checks must not span it.
+
+    The motion and the obstacle (a tiny triangle) are a case found by a search for the worst
+    obstacle spot next to a point's path between two checked poses: with the checks spaced
+    evenly over the whole motion, one interval spanned the junction, the validator accepted the
+    motion, and the footprint came within 0.04988 m of the obstacle.
+    """
+    from ompl import base as ob
+
+    from methods.planning.dubins_motion_validator import DubinsMotionValidator
+    from methods.planning.dubins_path import shortest_dubins
+
+    settings = PlannerSettings(clearance_m=0.05, footprint_offset_m=0.15)
+    formation = Formation("side_by_side", 0.65)
+    start, goal = (0.0, 0.0, 0.0), (0.5947164402830869, 0.0321636624791399, -0.302419951526423)
+    corner = np.array([-0.09028813509693774, 0.02966842027566835])
+    obstacle = Obstacle(corner + 1e-4 * np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), 1.0)
+    fp = FormationFootprint(formation, settings, (obstacle,), None, 0.2)
+    validator = DubinsMotionValidator(ob.SpaceInformation(ob.SE2StateSpace()), fp, fp.turn_radius_m, 0.06)
+    path = shortest_dubins(start, goal, fp.turn_radius_m)
+    assert path.word == "LSR"
+    if math.isfinite(validator.forward_length(start, goal)):
+        dense = path.sample(1e-4)[:, :3]
+        closest = _reference(settings, dense, obstacles=(obstacle,), bounds=None).min()
+        assert closest >= settings.clearance_m - 1e-12
+
+
+def test_sampling_by_piece_keeps_the_junctions_and_the_step():
+    from methods.planning.dubins_path import shortest_dubins
+
+    path = shortest_dubins((0.0, 0.0, 0.0), (0.5947, 0.0322, -0.3024), 0.625)
+    poses = path.sample_by_piece(0.03)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1))])
+    assert np.all(np.diff(s) > 0) and np.diff(s).max() <= 0.03 + 1e-12  # chords no longer than the arcs
+    junctions = np.cumsum(path.pieces)[:-1] * path.radius_m
+    for j in junctions[np.array(path.pieces[:-1]) > 0]:
+        np.testing.assert_allclose(path.at(np.array([j]))[0, :3], poses[np.argmin(np.abs(s - j)), :3], atol=1e-9)
+    np.testing.assert_allclose(poses[[0, -1], :3], path.at(np.array([0.0, path.length_m]))[:, :3], atol=1e-12)
