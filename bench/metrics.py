@@ -60,6 +60,12 @@ def compute_metrics(
         "tracking_error_robot1_rms_m": _rms(per_robot[0]),
         "tracking_error_robot2_rms_m": _rms(per_robot[1]),
     }
+    for a in range(2):
+        # SLQ MPC's own error, the paper's eq. (18): against r(t), the along-track lag included
+        ref = [r.robots[a].reference_error_m for r in records if r.robots[a].ee_reference is not None]
+        if ref:
+            metrics[f"reference_error_robot{a + 1}_rms_m"] = _rms(ref)
+            metrics[f"reference_error_robot{a + 1}_max_m"] = _max(ref)
     stops = 0
     stopped_steps = 0
     for a in range(2):

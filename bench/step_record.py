@@ -27,6 +27,8 @@ class RobotStepRecord:
         target_index: Index p of the current target waypoint.
         stopped: Whether the sync policy held this robot this step.
         is_leader: Whether this robot was the leader this step.
+        ee_reference: (3,) the time-parameterised reference r(t) the robot tracks at this step
+            (SLQ MPC, paper eq. 18) [m], or ``None`` for methods without one.
     """
 
     pose: Pose2D
@@ -40,11 +42,19 @@ class RobotStepRecord:
     target_index: int
     stopped: bool
     is_leader: bool
+    ee_reference: np.ndarray | None = None
 
     @property
     def tracking_error_m(self) -> float:
         """Distance between measured and desired end-effector positions [m]."""
         return float(np.linalg.norm(self.ee - self.ee_desired))
+
+    @property
+    def reference_error_m(self) -> float:
+        """Distance between the measured end effector and r(t) [m]; NaN without a reference."""
+        if self.ee_reference is None:
+            return float("nan")
+        return float(np.linalg.norm(self.ee - self.ee_reference))
 
 
 @dataclass(frozen=True)
@@ -105,6 +115,10 @@ class StepRecord:
             for axis, value, desired in zip("xyz", r.ee, r.ee_desired, strict=True):
                 row[f"{name}_ee_{axis}_m"] = float(value)
                 row[f"{name}_ee_desired_{axis}_m"] = float(desired)
+            if r.ee_reference is not None:
+                for axis, value in zip("xyz", r.ee_reference, strict=True):
+                    row[f"{name}_ee_reference_{axis}_m"] = float(value)
+                row[f"{name}_reference_error_m"] = r.reference_error_m
         for key, value in self.signals.items():
             row[key] = value
         return row

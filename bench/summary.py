@@ -13,6 +13,8 @@ SUMMARY_ROWS = (
     ("load_length_error_rms_m", "rms (l - l0)", 1e3, "mm"),
     ("tracking_error_leader_rms_m", "leader tracking rms", 1e3, "mm"),
     ("tracking_error_follower_rms_m", "follower tracking rms", 1e3, "mm"),
+    ("reference_error_robot1_rms_m", "robot1 r(t) error rms", 1e3, "mm"),
+    ("reference_error_robot2_rms_m", "robot2 r(t) error rms", 1e3, "mm"),
     ("duration_s", "time to goal", 1.0, "s"),
     ("stop_events", "stop events", None, ""),
     ("ik_failures", "IK failures", None, ""),
@@ -38,7 +40,7 @@ def format_summary(metrics: Mapping[str, Any], title: str = "", leader: str | No
     for key, label, scale, unit in SUMMARY_ROWS:
         if key not in metrics or (key == "role_switches" and leader != "auto"):
             continue
-        if not moved and key.startswith(("load_length_error", "tracking_error")):
+        if not moved and key.startswith(("load_length_error", "tracking_error", "reference_error")):
             continue
         if key == "duration_s" and metrics.get("reached_goal") is False:
             label = "ended after"

@@ -476,7 +476,9 @@ class _WholeBodyLoop:
         return cmds
 
     def record(self, k: int, reading: StepResult, commands, control_time: float = float("nan")) -> StepRecord:
-        return _record(self, k, reading, commands, control_time, None, None)
+        now = np.array([reading.time_s])
+        references = [self.controllers[a].reference.sample(now)[0] for a in range(2)]
+        return _record(self, k, reading, commands, control_time, None, None, references)
 
     def observe(self, reading: StepResult, first: bool = False) -> None:
         """Whether both robots have reached the end of their references."""
@@ -489,8 +491,11 @@ class _WholeBodyLoop:
         return {"ik_failures": 0, "role_switches": 0}
 
 
-def _record(loop, k, reading: StepResult, commands, control_time, decision, leader) -> StepRecord:
-    """Build the step record: tracking error is the distance of each end effector to its T_a."""
+def _record(loop, k, reading: StepResult, commands, control_time, decision, leader, references=None) -> StepRecord:
+    """Build the step record: tracking error is the distance of each end effector to its T_a.
+
+    ``references`` are the robots' r(t) at this step for methods that track one (SLQ MPC).
+    """
     robots = []
     for a in range(2):
         state = reading.robots[a]
@@ -513,6 +518,7 @@ def _record(loop, k, reading: StepResult, commands, control_time, decision, lead
                 target_index=decision.targets[a] if decision else proj.segment + 1,
                 stopped=bool(decision.stopped[a]) if decision and commands is not None else False,
                 is_leader=leader is not None and a == leader,
+                ee_reference=None if references is None else references[a],
             )
         )
     length = float(np.linalg.norm(robots[0].ee - robots[1].ee))

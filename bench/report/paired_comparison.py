@@ -7,7 +7,8 @@ that has the same other choices, and for each compared metric: the seeds both ra
 the mean of the differences (method − reference), a percentile bootstrap 95 % interval of that
 mean, and the two-sided Wilcoxon signed-rank p-value, Holm-adjusted over every row of the
 comparison. Where neither method varies over the seeds (deterministic methods in a world without
-randomness), the difference is exact and no test is reported.
+randomness), the difference is exact and no test is reported. Differences at round-off
+(`ROUND_OFF`) count as zero.
 """
 
 from __future__ import annotations
@@ -21,13 +22,15 @@ from scipy import stats
 
 from bench.report.tables import METRICS, TableMetric, method_label, order_groups, success_mask, tex_escape, tex_powers
 
-__all__ = ["COMPARED_METRICS", "compare_paired", "holm_adjust", "to_latex", "to_markdown"]
+__all__ = ["COMPARED_METRICS", "ROUND_OFF", "compare_paired", "holm_adjust", "to_latex", "to_markdown"]
 
 #: The metrics compared (the table's error and time columns; stops and compute time are not outcomes).
 COMPARED_METRICS: tuple[TableMetric, ...] = tuple(
     m for m in METRICS if m.column not in ("stop_events", "control_time_mean_s")
 )
 _LATEX_LABELS = {m.column: m.latex for m in COMPARED_METRICS}
+#: Differences up to this, in displayed units (1 pm for lengths in mm), are round-off and count as zero.
+ROUND_OFF = 1e-9
 #: Relative spread below which a group's values count as one repeated value.
 _CONSTANT = 1e-9
 
@@ -59,7 +62,9 @@ def compare_paired(
         return pd.DataFrame()
     ok = table[success_mask(table)]
     others = [c for c in columns if c != "method"]
-    keys = order_groups(list({tuple(r) for r in ok[list(columns)].itertuples(index=False, name=None)}), columns)
+    # groupby, not a set of row tuples: NaN (a choice a trial did not record) must form one group
+    found = [k if isinstance(k, tuple) else (k,) for k, _ in ok.groupby(list(columns), dropna=False, sort=False)]
+    keys = order_groups(found, columns)
     rng = np.random.default_rng(seed)
     rows: list[dict[str, object]] = []
     for key in keys:
@@ -160,11 +165,12 @@ def _statistics(a: np.ndarray, b: np.ndarray, rng: np.random.Generator, resample
     if n == 0:
         return out
     d = a - b
+    d[np.abs(d) <= ROUND_OFF] = 0.0
     out["mean_diff"] = float(d.mean())
+    if n < 2:  # one pair: neither a spread nor a test, nor a way to tell that nothing varies
+        return out
     if _constant(a) and _constant(b):
         out["exact"] = True
-        return out
-    if n < 2:
         return out
     means = d[rng.integers(0, n, size=(resamples, n))].mean(axis=1)
     out["ci_low"], out["ci_high"] = (float(v) for v in np.percentile(means, [2.5, 97.5]))
@@ -184,9 +190,13 @@ def _number(value: object) -> str:
     v = float(value)
     if not math.isfinite(v):
         return "–"
-    if v != 0 and abs(v) < 1e-3:
+    if v == 0:
+        return "0"
+    if abs(v) < 1e-3:
         return f"{v:+.1e}"
-    return f"{v:+.3g}"
+    if abs(v) >= 1e3:
+        return f"{v:+.0f}"
+    return f"{v:+#.3g}".rstrip(".")
 
 
 def _interval(low: object, high: object) -> str:

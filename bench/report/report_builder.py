@@ -157,10 +157,12 @@ def build_report(
     tex = out / "results.tex"
     tex.write_text(to_latex(summary, columns, caption=_caption(include_failed, table)))
     written = [md, tex]
+    paired_tex = out / "comparison.tex"
     if report.comparison is not None and not report.comparison.empty and report.reference is not None:
-        paired_tex = out / "comparison.tex"
         paired_tex.write_text(paired_comparison.to_latex(report.comparison, columns, report.reference))
         written.append(paired_tex)
+    else:
+        paired_tex.unlink(missing_ok=True)  # an earlier report's comparison would no longer match
     report.files = [*written, table_csv, table_parquet, *report.files]
     return report
 

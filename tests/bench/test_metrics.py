@@ -54,3 +54,26 @@ def test_without_a_leader_the_leader_slot_fills_the_leader_column():
 def test_a_failed_trial_never_reached_its_goal():
     m = compute_metrics([_record(0, (0, 0))], load_length_m=0.65, dt_s=0.08, failure="time limit", wall_time_s=1)
     assert not m["reached_goal"] and m["failure"] == "time limit"
+
+
+def test_the_reference_error_is_measured_against_r_t_only_where_there_is_one():
+    import dataclasses
+
+    records = []
+    for k, lag in enumerate((0.0, 0.003, 0.004)):
+        plain = _record(k, (0.0, 0.001), leader=None)
+        # r(t) runs ahead of the end effector along the path by ``lag``: the along-track lag counts
+        robots = tuple(dataclasses.replace(r, ee_reference=r.ee + [0.0, lag, 0.0]) for r in plain.robots)
+        records.append(dataclasses.replace(plain, robots=robots))
+    m = compute_metrics(records, load_length_m=0.65, dt_s=0.08, failure=None, wall_time_s=1.0)
+    for robot in ("robot1", "robot2"):
+        assert m[f"reference_error_{robot}_rms_m"] == pytest.approx(math.sqrt((0.003**2 + 0.004**2) / 3))
+        assert m[f"reference_error_{robot}_max_m"] == pytest.approx(0.004)
+    row = records[1].to_row()
+    assert row["robot1_reference_error_m"] == pytest.approx(0.003) and row["robot2_ee_reference_y_m"] == 0.003
+    # the cross-track tracking error is unchanged by the reference
+    assert m["tracking_error_robot2_rms_m"] == pytest.approx(0.001)
+    without = compute_metrics([_record(k, (0.0, 0.0)) for k in range(3)], load_length_m=0.65, dt_s=0.08,
+                              failure=None, wall_time_s=1.0)
+    assert not any(k.startswith("reference_error") for k in without)
+    assert not any("reference" in c for c in _record(1, (0.0, 0.0)).to_row())

@@ -90,7 +90,7 @@ def test_tables_render_exact_rows_without_a_test():
     out = compare_paired(_random_sweep(), ["method"], "png")
     md = to_markdown(out, ["method"], "png")
     assert "| RRT sampling | RMS Δl [mm] | 10 |" in md
-    assert "| SLQ MPC | RMS Δl [mm] | 10 | +2 | exact | – | – |" in md
+    assert "| SLQ MPC | RMS Δl [mm] | 10 | +2.00 | exact | – | – |" in md
     tex = to_latex(out, ["method"], "png")
     assert tex.count(r"\toprule") == tex.count(r"\bottomrule") == 1 and tex.count("{") == tex.count("}")
     assert r"RMS $\Delta l$ [mm]" in tex and "exact & -- & --" in tex
@@ -111,3 +111,40 @@ def test_the_report_shows_the_comparison_and_refuses_an_unknown_reference(tmp_pa
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no trial of method 'slq'" in err[0] and "png, rrt, mpc" in err[0]
     assert not (tmp_path / "bad").exists()  # nothing written for a bad option
+
+
+def test_one_pair_is_not_called_exact_and_round_off_is_no_difference():
+    rows = [{"method": "png", "seed": s, "load_length_error_rms_m": 1e-3} for s in range(3)]
+    rows += [{"method": "rrt", "seed": 0, "load_length_error_rms_m": 2e-3},
+             {"method": "rrt", "seed": 1, "failure": "time limit"}, {"method": "rrt", "seed": 2, "failure": "x"}]
+    one = compare_paired(_table(rows), ["method"], "png")
+    row = one[one.column == "load_length_error_rms_m"].iloc[0]
+    assert row["pairs"] == 1 and not row["exact"] and math.isnan(row["ci_low"]) and math.isnan(row["p_value"])
+    # differences of a few 1e-15 mm (round-off of two ideal-world runs) are no difference at all
+    tiny = [{"method": m, "seed": s, "load_length_error_rms_m": 1e-16 * (s + 1) * (m == "rrt")}
+            for s in range(8) for m in ("png", "rrt")]
+    row = compare_paired(_table(tiny), ["method"], "png").query("column == 'load_length_error_rms_m'").iloc[0]
+    assert row["mean_diff"] == 0.0 and row["p_value"] == 1.0
+
+
+def test_a_repeated_seed_keeps_its_last_trial_and_unrecorded_choices_form_one_group():
+    rows = [{"method": m, "seed": s, "duration_s": 40.0 + (m == "rrt")} for s in range(4) for m in ("png", "rrt")]
+    rows.append({"method": "rrt", "seed": 0, "duration_s": 45.0})  # a re-run of seed 0, appended last
+    table = _table(rows).assign(gamma=float("nan"))  # a choice no trial recorded
+    out = compare_paired(table, ["method", "gamma"], "png")
+    durations = out[out.column == "duration_s"]
+    assert len(durations) == 1  # one rrt group, not one per NaN row
+    row = durations.iloc[0]
+    assert row["pairs"] == 4 and row["mean_diff"] == pytest.approx((5.0 + 1.0 + 1.0 + 1.0) / 4)
+
+
+def test_a_report_without_a_comparison_removes_an_old_comparison_tex(tmp_path):
+    both = tmp_path / "both.parquet"
+    _random_sweep().to_parquet(both)
+    out = tmp_path / "report"
+    build_report(both, out_dir=out, formats=())
+    assert (out / "comparison.tex").exists()
+    alone = tmp_path / "alone.parquet"
+    _random_sweep().query("method == 'png'").to_parquet(alone)
+    build_report(alone, out_dir=out, formats=())
+    assert not (out / "comparison.tex").exists() and "Paired comparison" not in (out / "results.md").read_text()

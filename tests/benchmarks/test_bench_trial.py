@@ -30,3 +30,9 @@ def test_whole_kinematic_trial_mpc(benchmark):
     outcome = benchmark.pedantic(trial.run, rounds=1, iterations=1)
     assert outcome.metrics["reached_goal"], outcome.metrics["failure"]
     benchmark.extra_info["load_length_error_max_m"] = outcome.metrics["load_length_error_max_m"]
+    m = outcome.metrics
+    # r(t) lies on T_a, so the distance to T_a (tracking error) cannot exceed the distance to r(t);
+    # the two references are a rod's length apart, so |l - l0| <= the two reference errors together
+    for robot in ("robot1", "robot2"):
+        assert 0.0 < m[f"tracking_error_{robot}_rms_m"] <= m[f"reference_error_{robot}_rms_m"]
+    assert m["load_length_error_max_m"] <= m["reference_error_robot1_max_m"] + m["reference_error_robot2_max_m"]
