@@ -5,7 +5,7 @@ defaults:
   - _self_
 
 name: prm
-time_limit_s: 2.0            # wall-clock budget of the search [s]
+time_limit_s: 2.0            # wall-clock budget of the search for a first path [s] (PRM: its improvement is bounded by size)
 neighbours: 30               # c nearest neighbours tried per milestone (OMPL default 10)
 max_roadmap_vertices: 3000   # fail when the roadmap reaches this size without a path
 clearance_m: 0.05            # kept between the footprint and obstacles / bounds [m]

@@ -169,25 +169,31 @@ class OmplPlanner:
         cap = s.max_roadmap_vertices
         found = None
         extra_target = cap
+        improve_deadline = math.inf
         while True:
             count = planner.milestoneCount()
             if found is None:
                 found = self._query(si, planner, validator, start, goal)
                 if found is not None:
                     extra_target = min(cap, count + math.ceil(s.improve_fraction * count))
-            out_of_time = time.perf_counter() >= deadline
-            if found is not None and (count >= extra_target or out_of_time):
+                    # only a safety stop, should the roadmap stop growing: ten more time limits
+                    improve_deadline = time.perf_counter() + 10.0 * s.time_limit_s
+            if found is not None and (count >= extra_target or time.perf_counter() >= improve_deadline):
                 # The roadmap has grown by improve_fraction since the first solution: query again.
                 better = validator.shortest_path(start, goal)
                 return (better if better is not None else found), int(count)
+            out_of_time = time.perf_counter() >= deadline
             if found is None and (out_of_time or count >= cap):
                 limit = f"time_limit_s = {s.time_limit_s} s" if out_of_time else f"max_roadmap_vertices = {cap}"
                 raise PlanningError(f"{s.name}: no path from start to goal within {limit} ({count} roadmap vertices)")
             # Batches grow with the roadmap, so the queries cost a fixed share of the time.
             target = min(count + max(self.BATCH, count // 4), extra_target)
+            # The clock bounds the search for a first solution only: the improvement after it
+            # stops at a roadmap size, so the path does not depend on the machine's speed.
+            stop_at = deadline if found is None else improve_deadline
 
-            def done(target: int = target) -> bool:
-                return planner.milestoneCount() >= target or time.perf_counter() >= deadline
+            def done(target: int = target, stop_at: float = stop_at) -> bool:
+                return planner.milestoneCount() >= target or time.perf_counter() >= stop_at
 
             planner.growRoadmapPtc(ob.PlannerTerminationCondition(done))
 

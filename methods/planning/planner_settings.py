@@ -24,7 +24,9 @@ class PlannerSettings:
 
     Attributes:
         name: One of `PLANNERS`; ``none`` uses the scenario's given path.
-        time_limit_s: Wall-clock budget of one OMPL solve in [s].
+        time_limit_s: Wall-clock budget of the search for a first solution in [s] (PRM, PRM*: the
+            improvement after it is bounded by roadmap size, so its path is the same on any machine;
+            RRT-Connect: of its whole solve).
         neighbours: PRM: number of nearest neighbours c each new milestone tries to connect to.
         max_roadmap_vertices: PRM: the search fails when the roadmap reaches this many vertices
             without a path (a limit that, unlike the time limit, does not depend on the machine).

@@ -127,3 +127,38 @@ def test_prm_solves_every_world_in_95_percent_of_20_seeds(conf_group, name):
         solved += 1
         check_trajectories(scenario, planner, planned)
     assert solved >= 19
+
+
+def test_a_slow_machine_gets_the_same_improved_path(conf_group, monkeypatch):
+    """The clock bounds only the search for a first path: PRM's improvement after it is bounded by size.
+
+    A fake clock jumps far past the time limit the moment the first path is found (as on a
+    machine much slower than this one); the plan must be the one a fast machine makes.
+    """
+    import time as real_time
+
+    from methods.planning import ompl_planner
+
+    scenario, planner = conf_group("scenario", "doorway"), conf_group("planner", "prm")
+    fast = build_trajectories(scenario, planner, 1)
+    offset = [0.0]
+
+    class SlowClock:
+        @staticmethod
+        def perf_counter():
+            return real_time.perf_counter() + offset[0]
+
+    query = ompl_planner.OmplPlanner._query
+
+    def first_path_then_late(self, *args):
+        found = query(self, *args)
+        if found is not None:
+            offset[0] += 10.0 * planner["time_limit_s"]
+        return found
+
+    monkeypatch.setattr(ompl_planner, "time", SlowClock)
+    monkeypatch.setattr(ompl_planner.OmplPlanner, "_query", first_path_then_late)
+    slow = build_trajectories(scenario, planner, 1)
+    assert offset[0] > 0.0  # the clock did jump
+    np.testing.assert_array_equal(slow.waypoints, fast.waypoints)
+    assert slow.metrics["roadmap_vertices"] == fast.metrics["roadmap_vertices"]
