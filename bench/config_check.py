@@ -7,6 +7,7 @@ composed and built once, so a typo in a sweep fails before the first trial start
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -103,10 +104,26 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
             warning = f"planner={cfg.planner.name} has no effect: scenario {cfg.scenario.name} gives its path"
             if warning not in warnings:
                 warnings.append(warning)
+    if not multirun:
+        warnings += _presets_with_a_sweep(overrides)
     hardware = [o for o in overrides if not o.startswith("~") and _key_root(o) == "hardware"]
     if hardware and "hardware" not in sims:
         warnings.append(f"{hardware[0]} has no effect without sim=hardware (this runs sim={', '.join(sorted(sims))})")
     return warnings
+
+
+def _presets_with_a_sweep(overrides: Sequence[str]) -> list[str]:
+    """A warning for each ``experiment=`` preset that defines a sweep, given without ``-m``."""
+    out = []
+    for ov in _parse(overrides):
+        if ov.key_or_group != "experiment" or ov.is_delete() or ov.is_sweep_override():
+            continue
+        preset = CONF_DIR / "experiment" / f"{ov.value()}.yaml"
+        params = OmegaConf.select(OmegaConf.load(preset), "hydra.sweeper.params") if preset.is_file() else None
+        if params:
+            swept = ", ".join(f"{k}={v}" for k, v in params.items())
+            out.append(f"experiment={ov.value()} defines a sweep ({swept}); without -m this runs one trial of it")
+    return out
 
 
 def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
@@ -179,6 +196,14 @@ def _one_line(exc: Exception) -> str:
         choice = missing.split("/", 1)[-1]
         return f"unknown choice {choice!r}; allowed: {', '.join(options)}"
     cause = exc.__cause__ if isinstance(exc.__cause__, OmegaConfBaseException) else exc
+    schema = getattr(cause, "object_type", None)
+    key = getattr(cause, "key", None)
+    if str(getattr(cause, "msg", "")).startswith("Key ") and dataclasses.is_dataclass(schema) and key is not None:
+        # "Key 'x' not in 'PybulletSchema'" names an internal class: say what the keys are instead
+        parent = str(getattr(cause, "full_key", key)).rsplit(".", 1)[0]
+        allowed = ", ".join(f.name for f in dataclasses.fields(schema) if not f.name.startswith("_"))
+        where = f"a key of {parent}" if parent != str(key) else "a top-level key"
+        return f"is not {where}; allowed: {allowed}"
     msg = getattr(cause, "msg", None) or str(cause)
     return _first_line(str(msg))
 

@@ -31,6 +31,8 @@ CASES = [
     ("++bogus=1", "bogus"),
     ("scenario=doorway planner=prm scenario.problem.goal=[1.0,1.0,90.0]", "scenario.problem.goal"),
     ("sim=hardware hardware=emulated +hardware.robots.robot1.devce_id=5", "hardware.robots.robot1.devce_id"),
+    ("sim.nosuch=1", "sim.nosuch"),  # a key the group's schema does not have
+    ("nosuch=1", "nosuch"),
 ]
 
 
@@ -111,4 +113,19 @@ def test_a_hardware_choice_without_the_hardware_sim_warns(tmp_path):
     proc = _bench("sim=kinematic", "hardware=opencr", "max_duration_s=0.5", "log_mcap=false", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "warning: hardware=opencr has no effect without sim=hardware" in proc.stderr
+    assert (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_an_unknown_key_lists_the_keys_there_are(tmp_path):
+    proc = _bench("sim=kinematic", "method.speeed_mps=0.2", cwd=tmp_path)
+    assert proc.returncode == 2
+    expected = "error: method.speeed_mps: is not a key of method; allowed: name, speed_mps, navigation_constant"
+    assert proc.stderr.strip() == expected
+    assert "Schema" not in proc.stderr  # no internal class names
+
+
+def test_an_experiment_preset_without_multirun_warns_that_it_runs_one_trial(tmp_path):
+    proc = _bench("experiment=paper", "max_duration_s=0.5", "log_mcap=false", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: experiment=paper defines a sweep (method=png,rrt,mpc, seed=range(10)); without -m" in proc.stderr
     assert (tmp_path / "run" / "metrics.json").exists()
