@@ -22,7 +22,7 @@ from scipy import stats
 
 from bench.report.tables import METRICS, TableMetric, method_label, order_groups, success_mask, tex_escape, tex_powers
 
-__all__ = ["COMPARED_METRICS", "ROUND_OFF", "compare_paired", "holm_adjust", "to_latex", "to_markdown"]
+__all__ = ["COMPARED_METRICS", "ROUND_OFF", "compare_paired", "holm_adjust", "smallest_p", "to_latex", "to_markdown"]
 
 #: The metrics compared (the table's error and time columns; stops and compute time are not outcomes).
 COMPARED_METRICS: tuple[TableMetric, ...] = tuple(
@@ -104,6 +104,11 @@ def holm_adjust(p_values: np.ndarray) -> np.ndarray:
     return out
 
 
+def smallest_p(pairs: int) -> float:
+    """The smallest two-sided p-value the exact Wilcoxon signed-rank test can give with ``pairs`` pairs."""
+    return min(1.0, 2.0 / 2.0**pairs) if pairs > 0 else math.nan
+
+
 def to_markdown(comparison: pd.DataFrame, columns: Sequence[str], reference: str) -> str:
     """The comparison as a Markdown table, one row per method group and metric."""
     shown = list(columns)
@@ -182,8 +187,9 @@ def _statistics(a: np.ndarray, b: np.ndarray, rng: np.random.Generator, resample
 
 
 def _constant(values: np.ndarray) -> bool:
+    """Whether the values are one value repeated, up to round-off (`ROUND_OFF`) or a relative 1e-9."""
     spread = float(np.ptp(values)) if len(values) else 0.0
-    return spread <= _CONSTANT * max(float(np.max(np.abs(values))), 1e-300)
+    return spread <= max(ROUND_OFF, _CONSTANT * float(np.max(np.abs(values))))
 
 
 def _number(value: object) -> str:

@@ -335,6 +335,8 @@ def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame
     ]
     if report.comparison is not None and not report.comparison.empty and report.reference is not None:
         ref = method_label(report.reference)
+        pairs = [int(n) for n in report.comparison["pairs"] if n > 0]
+        fewest = min(pairs) if pairs else 0
         lines += [
             f"## Paired comparison with {ref}",
             "",
@@ -342,7 +344,12 @@ def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame
             "differences (method − reference), a percentile bootstrap 95 % interval of that mean (10 000 "
             "resamples), and the two-sided Wilcoxon signed-rank p-value, also Holm-adjusted over this table. "
             "*exact*: neither method varies over the seeds, so the difference is one number and there is "
-            "nothing to test.",
+            "nothing to test. Differences and spreads up to "
+            f"{paired_comparison.ROUND_OFF:g} of the unit (a picometre for lengths in mm) are round-off and "
+            "count as zero. A small p says the difference has the same sign on (nearly) every seed, not that "
+            "it matters: read it beside the mean difference and the metric's size."
+            + (f" With {fewest} pairs no p can be below {paired_comparison.smallest_p(fewest):.2g}."
+               if 0 < fewest < 10 else ""),
             "",
             paired_comparison.to_markdown(report.comparison, columns, report.reference),
         ]

@@ -9,7 +9,7 @@ from scipy import stats
 
 from bench.report import build_report
 from bench.report.__main__ import main as report_main
-from bench.report.paired_comparison import compare_paired, holm_adjust, to_latex, to_markdown
+from bench.report.paired_comparison import compare_paired, holm_adjust, smallest_p, to_latex, to_markdown
 
 
 def _table(rows):
@@ -120,11 +120,16 @@ def test_one_pair_is_not_called_exact_and_round_off_is_no_difference():
     one = compare_paired(_table(rows), ["method"], "png")
     row = one[one.column == "load_length_error_rms_m"].iloc[0]
     assert row["pairs"] == 1 and not row["exact"] and math.isnan(row["ci_low"]) and math.isnan(row["p_value"])
-    # differences of a few 1e-15 mm (round-off of two ideal-world runs) are no difference at all
+    # values spread by 1e-13 mm (round-off of ideal-world runs) are one value, their difference exact zero
     tiny = [{"method": m, "seed": s, "load_length_error_rms_m": 1e-16 * (s + 1) * (m == "rrt")}
             for s in range(8) for m in ("png", "rrt")]
     row = compare_paired(_table(tiny), ["method"], "png").query("column == 'load_length_error_rms_m'").iloc[0]
-    assert row["mean_diff"] == 0.0 and row["p_value"] == 1.0
+    assert row["mean_diff"] == 0.0 and row["exact"] and math.isnan(row["p_value"])
+    # a real spread with differences at round-off: tested, and no difference
+    mixed = [{"method": m, "seed": s, "load_length_error_rms_m": 1e-3 * (s + 1) + 1e-16 * (m == "rrt")}
+             for s in range(8) for m in ("png", "rrt")]
+    row = compare_paired(_table(mixed), ["method"], "png").query("column == 'load_length_error_rms_m'").iloc[0]
+    assert row["mean_diff"] == 0.0 and not row["exact"] and row["p_value"] == 1.0
 
 
 def test_a_repeated_seed_keeps_its_last_trial_and_unrecorded_choices_form_one_group():
@@ -148,3 +153,13 @@ def test_a_report_without_a_comparison_removes_an_old_comparison_tex(tmp_path):
     _random_sweep().query("method == 'png'").to_parquet(alone)
     build_report(alone, out_dir=out, formats=())
     assert not (out / "comparison.tex").exists() and "Paired comparison" not in (out / "results.md").read_text()
+
+
+def test_the_smallest_attainable_p_is_stated_for_few_seeds(tmp_path):
+    assert smallest_p(3) == 0.25 and smallest_p(10) == pytest.approx(0.00195, rel=1e-2)
+    # it is what the test gives when every difference has the same sign
+    assert stats.wilcoxon([0.1, 0.2, 0.3]).pvalue == pytest.approx(smallest_p(3))
+    path = tmp_path / "results.parquet"
+    _random_sweep(n=3).to_parquet(path)
+    build_report(path, formats=())
+    assert "With 3 pairs no p can be below 0.25." in (tmp_path / "report" / "results.md").read_text()
