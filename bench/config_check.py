@@ -93,7 +93,8 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
     register_schemas()
     overrides = config_overrides(argv)
     multirun = bool(multirun_flags(argv)) or any(a.replace(" ", "") == "hydra.mode=MULTIRUN" for a in argv)
-    _check_override_kinds(overrides, multirun)
+    parsed = _parse(overrides)
+    _check_override_kinds(overrides, parsed, multirun)
     sims = set()
     warnings = []
     for point in sweep_points(overrides):
@@ -105,17 +106,17 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
             if warning not in warnings:
                 warnings.append(warning)
     if not multirun:
-        warnings += _presets_with_a_sweep(overrides)
+        warnings += _presets_with_a_sweep(parsed)
     hardware = [o for o in overrides if not o.startswith("~") and _key_root(o) == "hardware"]
     if hardware and "hardware" not in sims:
         warnings.append(f"{hardware[0]} has no effect without sim=hardware (this runs sim={', '.join(sorted(sims))})")
     return warnings
 
 
-def _presets_with_a_sweep(overrides: Sequence[str]) -> list[str]:
+def _presets_with_a_sweep(parsed: Sequence) -> list[str]:
     """A warning for each ``experiment=`` preset that defines a sweep, given without ``-m``."""
     out = []
-    for ov in _parse(overrides):
+    for ov in parsed:
         if ov.key_or_group != "experiment" or ov.is_delete() or ov.is_sweep_override():
             continue
         preset = CONF_DIR / "experiment" / f"{ov.value()}.yaml"
@@ -126,9 +127,11 @@ def _presets_with_a_sweep(overrides: Sequence[str]) -> list[str]:
     return out
 
 
-def _check_override_kinds(overrides: Sequence[str], multirun: bool) -> None:
-    """A sweep needs ``-m``; ``+key=value`` / ``++key=value`` must name a group or a key the config has."""
-    parsed = _parse(overrides)
+def _check_override_kinds(overrides: Sequence[str], parsed: Sequence, multirun: bool) -> None:
+    """A sweep needs ``-m``; ``+key=value`` / ``++key=value`` must name a group or a key the config has.
+
+    ``parsed`` is Hydra's parse of ``overrides`` (`_parse`).
+    """
     for ov in parsed:
         if ov.is_sweep_override() and not multirun:
             why = f"is a sweep ({ov.input_line}); run it with -m (--multirun), or give one value"
