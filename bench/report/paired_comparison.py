@@ -20,7 +20,16 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from bench.report.tables import METRICS, TableMetric, method_label, order_groups, success_mask, tex_escape, tex_powers
+from bench.report.tables import (
+    METRICS,
+    TableMetric,
+    group_keys,
+    method_label,
+    rows_of,
+    success_mask,
+    tex_escape,
+    tex_powers,
+)
 
 __all__ = ["COMPARED_METRICS", "ROUND_OFF", "compare_paired", "holm_adjust", "smallest_p", "to_latex", "to_markdown"]
 
@@ -62,12 +71,9 @@ def compare_paired(
         return pd.DataFrame()
     ok = table[success_mask(table)]
     others = [c for c in columns if c != "method"]
-    # groupby, not a set of row tuples: NaN (a choice a trial did not record) must form one group
-    found = [k if isinstance(k, tuple) else (k,) for k, _ in ok.groupby(list(columns), dropna=False, sort=False)]
-    keys = order_groups(found, columns)
     rng = np.random.default_rng(seed)
     rows: list[dict[str, object]] = []
-    for key in keys:
+    for key in group_keys(ok, columns):
         choice = dict(zip(columns, key, strict=True))
         if str(choice["method"]) == reference:
             continue
@@ -154,13 +160,8 @@ def to_latex(comparison: pd.DataFrame, columns: Sequence[str], reference: str, *
 
 
 def _select(table: pd.DataFrame, choice: dict[str, object]) -> pd.DataFrame:
-    mask = pd.Series(True, index=table.index)
-    for column, value in choice.items():
-        missing = value is None or (isinstance(value, float) and math.isnan(value))
-        mask &= table[column].isna() if missing else table[column] == value
-    rows = table[mask]
-    # one trial per seed: a repeated seed (a re-run) keeps its last row
-    return rows.drop_duplicates("seed", keep="last")
+    """The trials of one group, one per seed: a repeated seed (a re-run) keeps its last row."""
+    return rows_of(table, choice).drop_duplicates("seed", keep="last")
 
 
 def _statistics(a: np.ndarray, b: np.ndarray, rng: np.random.Generator, resamples: int) -> dict[str, object]:

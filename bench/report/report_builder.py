@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,8 +15,11 @@ from bench.report.tables import (
     METRICS,
     failures,
     group_columns,
+    group_keys,
+    is_missing,
     method_label,
     order_groups,
+    rows_of,
     success_mask,
     summarise,
     to_latex,
@@ -128,7 +130,7 @@ def build_report(
     for _, row in failed[failed["note"] != ""].iterrows():
         report.notes.append(f"{row.get('run_subdir') or row.get('run_dir')}: {row['failure']}; {row['note']}")
 
-    colours = figures.group_colours([_label(k, columns) for k in _keys(table, columns)])  # one map: all figures
+    colours = figures.group_colours([_label(k, columns) for k in group_keys(table, columns)])  # one map: all figures
     runs, chosen = _figure_runs(table, columns, base, seed, report.notes)
     report.seed_shown = chosen if runs else None
     if runs:
@@ -142,7 +144,7 @@ def build_report(
         report.files += figures.save_figure(figures.paths_figure(runs, world, colours), out, "fig_paths_top", formats)
     box_groups = _box_groups(table, columns, include_failed)
     shown = {g[0] for g in box_groups}
-    for label in (_label(k, columns) for k in _keys(table, columns)):
+    for label in (_label(k, columns) for k in group_keys(table, columns)):
         if label not in shown:
             report.notes.append(f"fig_load_length_box: {label} has no successful trial to show (--include-failed)")
     if box_groups:
@@ -199,22 +201,8 @@ def _label(key: tuple, columns: Sequence[str]) -> str:
     return ", ".join(parts) if parts else "all trials"
 
 
-def _keys(table: pd.DataFrame, columns: Sequence[str]) -> list[tuple]:
-    if not columns:
-        return [()]
-    keys = {tuple(row) for row in table[list(columns)].itertuples(index=False, name=None)}
-    return order_groups(list(keys), columns)
-
-
 def _rows_of(table: pd.DataFrame, columns: Sequence[str], key: tuple) -> pd.DataFrame:
-    mask = pd.Series(True, index=table.index)
-    for column, value in zip(columns, key, strict=True):
-        mask &= table[column].isna() if _isnan(value) else table[column] == value
-    return table[mask]
-
-
-def _isnan(value: object) -> bool:
-    return value is None or (isinstance(value, float) and math.isnan(value))
+    return rows_of(table, dict(zip(columns, key, strict=True)))
 
 
 def _seed_values(rows: pd.DataFrame) -> list[int]:
@@ -225,7 +213,7 @@ def _seed_values(rows: pd.DataFrame) -> list[int]:
 
 def _figure_runs(table: pd.DataFrame, columns: Sequence[str], base: Path, seed: int | None,
                  notes: list[str]) -> tuple[list[RunData], int | None]:
-    keys = _keys(table, columns)
+    keys = group_keys(table, columns)
     if len(keys) > MAX_FIGURE_GROUPS:
         notes.append(f"per-run figures show the first {MAX_FIGURE_GROUPS} of {len(keys)} groups")
         keys = keys[:MAX_FIGURE_GROUPS]
@@ -281,7 +269,7 @@ def _box_groups(table: pd.DataFrame, columns: Sequence[str],
     ok = success_mask(table)
     sample = table if include_failed else table[ok]
     groups = []
-    for key in _keys(table, columns):
+    for key in group_keys(table, columns):
         rows = _rows_of(sample, columns, key)
         max_e = pd.to_numeric(rows["load_length_error_max_m"], errors="coerce").dropna().to_numpy()
         rms_e = pd.to_numeric(rows["load_length_error_rms_m"], errors="coerce").dropna().to_numpy()
@@ -358,7 +346,7 @@ def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame
                   "|" + "|".join(["--"] * (len(columns) + 3)) + "|"]
         for _, row in failed.iterrows():
             group = [method_label(row[c]) if c == "method" else str(row[c]) for c in columns]
-            seed = "" if _isnan(row.get("seed")) else str(int(row["seed"]))
+            seed = "" if is_missing(row.get("seed")) else str(int(row["seed"]))
             reason = str(row["failure"]).replace("|", "/") + (f" ({row['note']})" if row.get("note") else "")
             subdir = row.get("run_subdir")
             run = str(subdir if subdir and subdir != "." else row.get("run_dir") or "")  # "." for a run dir itself

@@ -23,8 +23,11 @@ __all__ = [
     "TableMetric",
     "failures",
     "group_columns",
+    "group_keys",
+    "is_missing",
     "method_label",
     "order_groups",
+    "rows_of",
     "success_mask",
     "summarise",
     "tex_escape",
@@ -96,6 +99,27 @@ def order_groups(keys: Sequence[tuple], columns: Sequence[str]) -> list[tuple]:
     return sorted(keys, key=key)
 
 
+def group_keys(table: pd.DataFrame, columns: Sequence[str]) -> list[tuple]:
+    """The groups of ``table`` by ``columns``, in `order_groups` order; NaN (a choice not recorded) is one group."""
+    if not columns:
+        return [()]
+    found = [k if isinstance(k, tuple) else (k,) for k, _ in table.groupby(list(columns), dropna=False, sort=False)]
+    return order_groups(found, columns)
+
+
+def rows_of(table: pd.DataFrame, choice: dict[str, object]) -> pd.DataFrame:
+    """The rows of ``table`` whose columns take the values of ``choice`` (NaN or None matches a missing value)."""
+    mask = pd.Series(True, index=table.index)
+    for column, value in choice.items():
+        mask &= table[column].isna() if is_missing(value) else table[column] == value
+    return table[mask]
+
+
+def is_missing(value: object) -> bool:
+    """Whether a table cell holds no value (None or NaN)."""
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
 def success_mask(table: pd.DataFrame) -> pd.Series:
     """True for each trial that reached its goal without a failure."""
     ok = pd.Series(True, index=table.index)
@@ -126,9 +150,8 @@ def summarise(table: pd.DataFrame, columns: Sequence[str], *, include_failed: bo
         table["_all"] = "all"
         keys = ["_all"]
     rows = []
-    grouped = {k if isinstance(k, tuple) else (k,): g for k, g in table.groupby(keys, dropna=False, sort=False)}
-    for key in order_groups(list(grouped), keys):
-        g = grouped[key]
+    for key in group_keys(table, keys):
+        g = rows_of(table, dict(zip(keys, key, strict=True)))
         row: dict[str, object] = dict(zip(keys, key, strict=True))
         row["trials"] = len(g)
         row["successes"] = int(g["_ok"].sum())
