@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,7 @@ __all__ = [
     "DEFAULT_VELOCITY_LIMIT",
     "EE_FRAME",
     "ArmModel",
+    "RevoluteChain",
 ]
 
 #: Names of the four arm joints in the URDF, in the order of the joint vector q.
@@ -30,6 +32,28 @@ DEFAULT_LOWER = np.array([-0.9, -0.57, -0.3, -0.5]) * math.pi
 DEFAULT_UPPER = np.array([0.9, 0.5, 0.44, 0.65]) * math.pi
 #: The paper's joint-rate limit in [rad/s], the same for every joint.
 DEFAULT_VELOCITY_LIMIT = np.full(ARM_DOF, 4.0)
+
+
+_UNIT_AXES = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
+
+
+@dataclass(frozen=True)
+class RevoluteChain:
+    """A serial tree of revolute joints and its end-effector frame, in plain arrays.
+
+    Attributes:
+        parents: Parent joint index of each joint (0 = the root, base_footprint).
+        placements: (4, 4) homogeneous placement of each joint in its parent's frame [m].
+        axes: (3,) rotation axis of each joint in its own frame (unit).
+        ee_parent: Index of the joint the end-effector frame is attached to.
+        ee_placement: (4, 4) placement of the end-effector frame in that joint's frame [m].
+    """
+
+    parents: list[int]
+    placements: list[np.ndarray]
+    axes: list[np.ndarray]
+    ee_parent: int
+    ee_placement: np.ndarray
 
 
 class ArmModel:
@@ -166,6 +190,32 @@ class ArmModel:
             (3,) position in the world frame.
         """
         return pose.to_world(self.fk(q))
+
+    def revolute_chain(self) -> RevoluteChain:
+        """The model's kinematic tree as plain arrays, for the compiled SQP loop (`ProxsuiteSQP`).
+
+        Raises:
+            IKError: A joint is not revolute (only RX, RY, RZ and unaligned revolute joints are).
+        """
+        model = self._model
+        axes = []
+        for i in range(1, model.njoints):
+            joint = model.joints[i]
+            kind = joint.shortname()
+            if kind in _UNIT_AXES:
+                axes.append(np.array(_UNIT_AXES[kind], dtype=float))
+            elif kind == "JointModelRevoluteUnaligned":
+                axes.append(np.array(joint.extract().axis, dtype=float))
+            else:
+                raise IKError(f"arm joint {model.names[i]!r} is {kind}; allowed: revolute joints")
+        frame = model.frames[self._ee_id]
+        return RevoluteChain(
+            parents=[int(model.parents[i]) for i in range(1, model.njoints)],
+            placements=[np.array(model.jointPlacements[i].homogeneous) for i in range(1, model.njoints)],
+            axes=axes,
+            ee_parent=int(frame.parentJoint),
+            ee_placement=np.array(frame.placement.homogeneous),
+        )
 
     @staticmethod
     def gripper_pitch(q: np.ndarray) -> float:

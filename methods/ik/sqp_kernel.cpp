@@ -1,0 +1,303 @@
+// The SQP iterations of ProxsuiteSQP (methods/ik/proxsuite_sqp.py): Pinocchio kinematics,
+// ProxSuite box-constrained QPs, compiled so that one solve is one call from Python.
+//
+// ProxsuiteSQP owns the problem's checks, its bounds and the judging of the answer; this module
+// runs only the iterations between them. The algorithm is the one ProxsuiteSQP's docstring
+// gives, and the quantities have the names they have there.
+//
+// The arm's kinematic tree (revolute joints with their placements and axes, and the
+// end-effector frame) is handed over from the Python ArmModel's Pinocchio model
+// (ArmModel.revolute_chain), so both compute the same kinematics
+// (tests/methods/ik/test_sqp_kernel.py compares them).
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <Eigen/Core>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/multibody.hpp>
+#include <proxsuite/proxqp/dense/dense.hpp>
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+namespace py = pybind11;
+namespace qp = proxsuite::proxqp;
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
+using Mat4 = Eigen::Matrix4d;
+using Mat34 = Eigen::Matrix<double, 3, 4>;
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+
+// A leader iterate this close to its target needs no further step [m].
+constexpr double kExactM = 1e-9;
+// Largest number of step halvings in the merit line search.
+constexpr int kMaxHalvings = 8;
+
+struct Settings {
+  int max_iterations;
+  double load_tolerance_m;
+  double pitch_tolerance_rad;
+  double damping;
+  double residual_damping;
+  double step_tolerance_rad;
+  double qp_eps_abs;
+  int qp_max_iterations;
+  double qp_rho;
+  double qp_mu_eq;
+};
+
+pinocchio::SE3 se3_of(const Mat4& placement) {
+  return pinocchio::SE3(placement.topLeftCorner<3, 3>(), placement.topRightCorner<3, 1>());
+}
+
+class SqpKernel {
+ public:
+  SqpKernel(const std::vector<int>& parents, const std::vector<Mat4>& placements, const std::vector<Vec3>& axes,
+            int ee_parent, const Mat4& ee_placement, const Settings& settings)
+      : s_(settings) {
+    if (parents.size() != 4 || placements.size() != 4 || axes.size() != 4) {
+      throw std::invalid_argument("SqpKernel needs exactly 4 joints (parents, placements, axes)");
+    }
+    for (int i = 0; i < 4; ++i) {
+      if (parents[i] < 0 || parents[i] > i) {
+        throw std::invalid_argument("joint " + std::to_string(i + 1) + " has parent " + std::to_string(parents[i]) +
+                                    ", allowed 0.." + std::to_string(i));
+      }
+      model_.addJoint(parents[i], pinocchio::JointModelRevoluteUnaligned(axes[i].normalized()), se3_of(placements[i]),
+                      "joint" + std::to_string(i + 1));
+    }
+    if (ee_parent < 0 || ee_parent > 4) {
+      throw std::invalid_argument("end-effector parent joint must be in 0..4, got " + std::to_string(ee_parent));
+    }
+    ee_id_ = model_.addFrame(pinocchio::Frame("ee", ee_parent, se3_of(ee_placement), pinocchio::OP_FRAME));
+    data_ = pinocchio::Data(model_);
+    jac6_.setZero(6, 4);
+    a_[0] = RowMat(1, 4);
+    a_[0] << 0.0, 1.0, 1.0, 1.0;
+    a_[1] = RowMat::Zero(2, 4);
+    a_[1].row(0) << 0.0, 1.0, 1.0, 1.0;
+    b_[0] = Eigen::VectorXd::Zero(1);
+    b_[1] = Eigen::VectorXd::Zero(2);
+    for (int k = 0; k < 2; ++k) {
+      qps_.emplace_back(new_qp(k + 1, &a_[k], &b_[k]));
+    }
+    restore_ = std::make_unique<qp::dense::QP<double>>(new_qp(0, nullptr, nullptr));
+  }
+
+  // End-effector position [m] and translational Jacobian [m/rad] at q (base frame).
+  std::pair<Vec3, Mat34> fk_jacobian(const Vec4& q) {
+    pinocchio::computeFrameJacobian(model_, data_, q, ee_id_, pinocchio::LOCAL_WORLD_ALIGNED, jac6_);
+    const Vec3 pos = pinocchio::updateFramePlacement(model_, data_, ee_id_).translation();
+    return {pos, jac6_.topRows<3>()};
+  }
+
+  // SQP from q (already inside [lo, hi]); returns (q, iterations). A follower has leader_ee.
+  std::tuple<Vec4, int> solve(const Vec3& target, Vec4 q, const Vec4& lo, const Vec4& hi, bool follower,
+                              const Vec3& leader, double length) {
+    const int k = follower ? 1 : 0;
+    RowMat& a = a_[k];
+    Eigen::VectorXd& b = b_[k];
+    qp::dense::QP<double>& solver = qps_[k];
+    const double pitch_ok = 0.1 * s_.pitch_tolerance_rad;
+    const double length_ok = 0.1 * s_.load_tolerance_m;
+    // violations below these count as zero in the merit, so QP round-off in the equalities
+    // cannot outweigh a tiny objective and reject good steps
+    const double pitch_floor = 0.01 * pitch_ok;
+    const double length_floor = 0.01 * length_ok;
+
+    auto [pos, jac] = fk_jacobian(q);
+    Vec3 err = pos - target;
+    double err2 = err.squaredNorm();
+    double pitch = q[1] + q[2] + q[3];
+    Vec3 to_leader = Vec3::Zero();
+    double dist = 0.0, gap = 0.0;
+    if (follower) {
+      to_leader = leader - pos;
+      dist = to_leader.norm();
+      gap = dist - length;
+    }
+    double mu = 1.0, last_step = 0.0;
+    int iterations = 0;
+    Mat4 hess;
+    Vec4 grad, l_box, u_box, dq, q_new;
+    while (iterations < s_.max_iterations) {
+      ++iterations;
+      hess.noalias() = jac.transpose() * jac;
+      hess.diagonal().array() += s_.damping + s_.residual_damping * err2;
+      grad.noalias() = jac.transpose() * err;
+      b[0] = -pitch;
+      l_box = lo - q;
+      u_box = hi - q;
+      if (follower) {
+        if (dist > 1e-12) {
+          a.row(1) = -(to_leader.transpose() * jac) / dist;
+        } else {
+          a.row(1) = -jac.row(0);
+        }
+        b[1] = -gap;
+        solver.update(hess, grad, a, b, std::nullopt, std::nullopt, std::nullopt, l_box, u_box);
+      } else {
+        solver.update(hess, grad, std::nullopt, b, std::nullopt, std::nullopt, std::nullopt, l_box, u_box);
+      }
+      solver.solve();
+      if (solver.results.info.status == qp::QPSolverOutput::PROXQP_SOLVED) {
+        dq = solver.results.x;
+        mu = std::max(mu, 1.5 * solver.results.y.cwiseAbs().maxCoeff() + 1e-3);
+      } else {
+        dq = relaxed_step(solver, a, b, l_box, u_box);
+      }
+      const double violation = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
+                               (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
+      const double err2_old = err2;
+      const double merit0 = 0.5 * err2 + mu * violation;
+      const double slope = std::min(grad.dot(dq) - mu * violation, 0.0);
+      const double step = dq.cwiseAbs().maxCoeff();
+      // a step below tolerance is taken as it is: at the solution round-off decides the merit
+      // comparison and halving it would only waste evaluations
+      const bool tiny = step <= s_.step_tolerance_rad;
+      double alpha = 1.0;
+      for (int h = 0; h < (tiny ? 1 : kMaxHalvings); ++h) {
+        q_new = q + alpha * dq;
+        std::tie(pos, jac) = fk_jacobian(q_new);
+        err = pos - target;
+        err2 = err.squaredNorm();
+        pitch = q_new[1] + q_new[2] + q_new[3];
+        if (follower) {
+          to_leader = leader - pos;
+          dist = to_leader.norm();
+          gap = dist - length;
+        }
+        const double violation_new = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
+                                     (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
+        if (tiny || 0.5 * err2 + mu * violation_new <= merit0 + 1e-4 * alpha * slope) {
+          break;
+        }
+        alpha *= 0.5;
+      }
+      q = q_new;
+      if (std::abs(pitch) <= pitch_ok && std::abs(gap) <= length_ok) {
+        if (!follower && err2 <= kExactM * kExactM) {
+          break;
+        }
+        // distance to the solution from the contraction of full steps (linear convergence)
+        const double rate = (alpha == 1.0 && last_step > 0.0) ? std::min(step / last_step, 0.9) : 0.9;
+        const double remaining = alpha == 1.0 ? step * rate / (1.0 - rate) : step;
+        // ... except while a leader's residual still collapses (quadratic convergence)
+        if ((tiny || remaining <= s_.step_tolerance_rad) && (follower || err2 > 0.25 * err2_old)) {
+          break;
+        }
+      }
+      last_step = alpha * step;
+    }
+    if (follower && dist > 1e-12 && std::abs(gap) <= length_ok && std::abs(pitch) <= pitch_ok) {
+      const Eigen::RowVector4d row = -(to_leader.transpose() * jac) / dist;
+      q = onto_equalities(q, pitch, gap, row.transpose(), lo, hi);
+    }
+    return {q, iterations};
+  }
+
+ private:
+  // A closing Newton projection of the follower's iterate onto both linearised equalities.
+  // The SQP stops with the load-length gap its last linearisation left, ~1e-8 m; the
+  // minimum-norm step dq = A^T (A A^T)^-1 (-[pitch, gap]), A = [[0 1 1 1], g], takes it to
+  // round-off at the cost of a 2x2 solve. The step is of the gap's size (~1e-8 rad), so the
+  // objective moves by far less than the solvers' agreement. Skipped if it would leave the box.
+  static Vec4 onto_equalities(const Vec4& q, double pitch, double gap, const Vec4& g, const Vec4& lo, const Vec4& hi) {
+    const double pg = g[1] + g[2] + g[3];
+    const double gg = g.squaredNorm();
+    const double det = 3.0 * gg - pg * pg;
+    if (det <= 1e-12 * gg) {
+      return q;
+    }
+    const double u = (-gg * pitch + pg * gap) / det;
+    const double w = (-3.0 * gap + pg * pitch) / det;
+    Vec4 q_new = q + w * g;
+    q_new.tail<3>().array() += u;
+    if ((q_new.array() < lo.array()).any() || (q_new.array() > hi.array()).any()) {
+      return q;
+    }
+    return q_new;
+  }
+
+  // Step for a subproblem with no solution in the box: relax the equalities first. The
+  // least-violation right-hand side comes from min ||a dq - b||^2 + damping ||dq||^2 over the
+  // box; the subproblem (H, g and bounds already loaded) is re-solved with that right-hand side,
+  // feasible by construction. Falls back to the restoration step if ProxSuite still fails.
+  Vec4 relaxed_step(qp::dense::QP<double>& solver, const RowMat& a, const Eigen::VectorXd& b, const Vec4& l_box,
+                    const Vec4& u_box) {
+    const Mat4 h = a.transpose() * a + s_.damping * Mat4::Identity();
+    const Vec4 g = -(a.transpose() * b);
+    restore_->update(h, g, std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, l_box, u_box);
+    restore_->solve();
+    const Vec4 dq_restore = restore_->results.x.cwiseMax(l_box).cwiseMin(u_box);
+    const Eigen::VectorXd b_relaxed = a * dq_restore;
+    solver.update(std::nullopt, std::nullopt, a, b_relaxed, std::nullopt, std::nullopt, std::nullopt, std::nullopt,
+                  std::nullopt);
+    solver.solve();
+    if (solver.results.info.status == qp::QPSolverOutput::PROXQP_SOLVED) {
+      return solver.results.x;
+    }
+    return dq_restore;
+  }
+
+  qp::dense::QP<double> new_qp(int n_eq, const RowMat* a, const Eigen::VectorXd* b) const {
+    qp::dense::QP<double> solver(4, n_eq, 0, true);
+    solver.settings.eps_abs = s_.qp_eps_abs;
+    solver.settings.eps_rel = 0.0;
+    solver.settings.max_iter = s_.qp_max_iterations;
+    // the previous subproblem's solution is a poor guess for the next one (measured slower)
+    solver.settings.initial_guess = qp::InitialGuessStatus::EQUALITY_CONSTRAINED_INITIAL_GUESS;
+    solver.settings.verbose = false;
+    solver.settings.default_rho = s_.qp_rho;
+    solver.settings.default_mu_eq = s_.qp_mu_eq;
+    const Mat4 eye = Mat4::Identity();
+    const Vec4 zero = Vec4::Zero(), ones = Vec4::Ones(), minus_ones = -Vec4::Ones();
+    if (a == nullptr) {
+      solver.init(eye, zero, std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, minus_ones, ones);
+    } else {
+      solver.init(eye, zero, *a, *b, std::nullopt, std::nullopt, std::nullopt, minus_ones, ones);
+    }
+    return solver;
+  }
+
+  Settings s_;
+  pinocchio::Model model_;
+  pinocchio::Data data_;
+  pinocchio::FrameIndex ee_id_ = 0;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jac6_;
+  RowMat a_[2];
+  Eigen::VectorXd b_[2];
+  std::vector<qp::dense::QP<double>> qps_;
+  std::unique_ptr<qp::dense::QP<double>> restore_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_sqp_kernel, m) {
+  m.doc() = "The compiled SQP loop of methods.ik.proxsuite_sqp.ProxsuiteSQP (Pinocchio + ProxSuite).";
+  py::class_<Settings>(m, "Settings")
+      .def(py::init<int, double, double, double, double, double, double, int, double, double>(),
+           py::arg("max_iterations"), py::arg("load_tolerance_m"), py::arg("pitch_tolerance_rad"), py::arg("damping"),
+           py::arg("residual_damping"), py::arg("step_tolerance_rad"), py::arg("qp_eps_abs"),
+           py::arg("qp_max_iterations"), py::arg("qp_rho"), py::arg("qp_mu_eq"));
+  py::class_<SqpKernel>(m, "SqpKernel")
+      .def(py::init<const std::vector<int>&, const std::vector<Mat4>&, const std::vector<Vec3>&, int, const Mat4&,
+                    const Settings&>(),
+           py::arg("parents"), py::arg("placements"), py::arg("axes"), py::arg("ee_parent"), py::arg("ee_placement"),
+           py::arg("settings"))
+      .def("fk_jacobian", &SqpKernel::fk_jacobian, py::arg("q"),
+           "End-effector position [m] and translational Jacobian [m/rad] at q, in the base frame.")
+      .def("solve", &SqpKernel::solve, py::arg("target"), py::arg("q"), py::arg("lo"), py::arg("hi"),
+           py::arg("follower"), py::arg("leader"), py::arg("length"),
+           "SQP iterations from q inside [lo, hi]; returns (q [rad], iterations).");
+}

@@ -1,0 +1,92 @@
+"""The compiled SQP loop: the same kinematics as ArmModel, and its inputs checked."""
+
+import functools
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from methods.errors import IKError
+from methods.ik._sqp_kernel import Settings, SqpKernel
+from methods.ik.arm_model import ARM_JOINT_NAMES, EE_FRAME, ArmModel
+from methods.ik.proxsuite_sqp import ProxsuiteSQP
+from sims.assets import urdf_path
+
+SETTINGS = Settings(20, 1e-7, 1e-7, 1e-8, 1.0, 1e-5, 1e-10, 100, 1e-8, 1e-5)
+
+
+@functools.cache
+def arm() -> ArmModel:
+    return ArmModel.from_urdf(urdf_path())
+
+
+def kernel_of(model_arm: ArmModel) -> SqpKernel:
+    c = model_arm.revolute_chain()
+    return SqpKernel(c.parents, c.placements, c.axes, c.ee_parent, c.ee_placement, SETTINGS)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=4, max_size=4))
+def test_kernel_kinematics_equal_the_arm_models(u):
+    a = arm()
+    q = a.lower + np.array(u) * (a.upper - a.lower)
+    pos, jac = kernel_of(a).fk_jacobian(q)
+    ref_pos, ref_jac = a.fk_jacobian(q)
+    np.testing.assert_allclose(pos, ref_pos, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(jac, ref_jac, rtol=0, atol=1e-14)
+
+
+def tilted_arm(axis: np.ndarray) -> ArmModel:
+    """A 4-joint arm whose second joint turns about ``axis`` (an unaligned revolute joint)."""
+    model = pin.Model()
+    parent = 0
+    for i, name in enumerate(ARM_JOINT_NAMES):
+        joint = pin.JointModelRevoluteUnaligned(axis) if i == 1 else pin.JointModelRY()
+        placement = pin.SE3(np.eye(3), np.array([0.02 * i, 0.01, 0.1]))
+        parent = model.addJoint(parent, joint, placement, name)
+    model.addFrame(pin.Frame(EE_FRAME, parent, pin.SE3(np.eye(3), np.array([0.1, 0.0, 0.0])), pin.OP_FRAME))
+    return ArmModel(model)
+
+
+def test_unaligned_revolute_axes_carry_over():
+    a = tilted_arm(np.array([0.3, 0.8, -0.2]) / np.linalg.norm([0.3, 0.8, -0.2]))
+    q = np.array([0.3, -0.4, 0.5, 0.2])
+    pos, jac = kernel_of(a).fk_jacobian(q)
+    ref_pos, ref_jac = a.fk_jacobian(q)
+    np.testing.assert_allclose(pos, ref_pos, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(jac, ref_jac, rtol=0, atol=1e-14)
+
+
+def test_a_prismatic_joint_is_refused_with_its_name():
+    model = pin.Model()
+    parent = 0
+    for i, name in enumerate(ARM_JOINT_NAMES):
+        joint = pin.JointModelPZ() if i == 2 else pin.JointModelRY()
+        parent = model.addJoint(parent, joint, pin.SE3.Identity(), name)
+    model.addFrame(pin.Frame(EE_FRAME, parent, pin.SE3.Identity(), pin.OP_FRAME))
+    with pytest.raises(IKError, match="'joint3' is JointModelPZ; allowed: revolute joints"):
+        ProxsuiteSQP(ArmModel(model))
+
+
+def test_kernel_refuses_a_tree_it_cannot_hold():
+    c = arm().revolute_chain()
+    with pytest.raises(ValueError, match="exactly 4 joints"):
+        SqpKernel(c.parents[:3], c.placements[:3], c.axes[:3], 3, c.ee_placement, SETTINGS)
+    with pytest.raises(ValueError, match="joint 2 has parent 5, allowed 0..1"):
+        SqpKernel([0, 5, 2, 3], c.placements, c.axes, c.ee_parent, c.ee_placement, SETTINGS)
+    with pytest.raises(ValueError, match="end-effector parent joint must be in 0..4, got 7"):
+        SqpKernel(c.parents, c.placements, c.axes, 7, c.ee_placement, SETTINGS)
+
+
+def test_solver_settings_reach_the_kernel():
+    """max_iterations=1 stops the compiled loop after one iteration (a setting not passed would not)."""
+    a = arm()
+    q_prev = np.array([0.0, -0.3, 0.4, -0.1])
+    target = a.fk(np.array([0.1, -0.2, 0.3, -0.1])) + np.array([0.0, 0.0, 0.005])
+    one = ProxsuiteSQP(a, max_iterations=1).solve_leader(target, q_prev, 0.08)
+    many = ProxsuiteSQP(a).solve_leader(target, q_prev, 0.08)
+    assert one.iterations == 1
+    assert many.iterations > 1
+    assert many.target_residual_m < one.target_residual_m
