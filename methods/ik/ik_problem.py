@@ -96,8 +96,11 @@ class IKProblem:
             iterations: Outer iterations used.
             solve_time_s: Wall time spent in [s].
         """
-        q = np.minimum(np.maximum(q, self.box_lower), self.box_upper)
         status = None
+        if not math.isfinite(float(q @ q)) and not np.isfinite(q).all():
+            # NaN passes every comparison below as "within tolerance": never judge it
+            q, status = self.start(), IKStatus.NUMERICAL_FAILURE
+        q = np.minimum(np.maximum(q, self.box_lower), self.box_upper)
         if self.bounds_empty:
             # a joint outside its limits by more than one step: move it the full step back
             empty = self.box_lower > self.box_upper

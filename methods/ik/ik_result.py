@@ -20,6 +20,8 @@ class IKStatus:
     EQUALITY_INFEASIBLE = "equality_infeasible"
     #: The joint limits and the rate box around q_prev do not intersect.
     EMPTY_BOUNDS = "empty_bounds"
+    #: The solver's iterate is not finite (NaN or inf); the result holds q_prev clipped into the box.
+    NUMERICAL_FAILURE = "numerical_failure"
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import time
+from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
@@ -13,18 +17,36 @@ from methods.ik.ik_result import IKResult
 from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 
-try:
-    from methods.ik._sqp_kernel import Settings, SqpKernel
-except ImportError as exc:  # pragma: no cover - a source tree without the build step
-    raise ImportError(
-        "methods.ik._sqp_kernel (the compiled SQP loop) is not built; install the project with "
-        "`pip install -e .` (needs a C++17 compiler), which compiles methods/ik/sqp_kernel.cpp"
-    ) from exc
-
 __all__ = ["ProxsuiteSQP"]
 
 #: The leader's problem has no leader end effector; the kernel ignores this argument then.
 _NO_LEADER = np.zeros(3)
+#: The kernel's source, beside this file in a source checkout (not in an installed wheel).
+_KERNEL_SOURCE = Path(__file__).with_name("sqp_kernel.cpp")
+
+
+@functools.cache
+def _kernel_module() -> ModuleType:
+    """The compiled ``methods.ik._sqp_kernel``, checked to be built from the source beside it.
+
+    Raises:
+        ImportError: The module is not built, or ``sqp_kernel.cpp`` changed since it was.
+    """
+    try:
+        from methods.ik import _sqp_kernel
+    except ImportError as exc:
+        raise ImportError(
+            "methods.ik._sqp_kernel (the compiled SQP loop of ik=proxsuite) is not built; install the "
+            "project with `pip install -e .` (needs a C++17 compiler), or use ik=slsqp"
+        ) from exc
+    if _KERNEL_SOURCE.is_file():
+        digest = hashlib.sha256(_KERNEL_SOURCE.read_bytes()).hexdigest()
+        if digest != _sqp_kernel.SOURCE_SHA256:
+            raise ImportError(
+                f"methods.ik._sqp_kernel was built from another {_KERNEL_SOURCE.name} than the one in "
+                f"{_KERNEL_SOURCE.parent}; rebuild it with `pip install -e .`"
+            )
+    return _sqp_kernel
 
 
 class ProxsuiteSQP(IKSolverBase):
@@ -75,6 +97,14 @@ class ProxsuiteSQP(IKSolverBase):
             to the Hessian's small eigenvalues here and costs iterations.
         qp_mu_eq: ProxSuite's initial equality proximal parameter; smaller than its default
             1e-3 it meets the linearised equalities in about one ProxSuite iteration.
+
+    Attributes:
+        settings: The kernel's settings (read-only; fixed at construction).
+        tolerances: The acceptance thresholds `IKProblem.result` judges with.
+
+    Raises:
+        ConfigError: A parameter out of range.
+        ImportError: The kernel is not built, or not from the source beside it.
     """
 
     def __init__(
@@ -93,31 +123,24 @@ class ProxsuiteSQP(IKSolverBase):
         qp_mu_eq: float = 1e-5,
     ) -> None:
         self.arm = arm
-        self.max_iterations = int(check_in_range("max_iterations", max_iterations, 1, 10_000))
         self.tolerances = IKTolerances(tolerance_m, load_tolerance_m, pitch_tolerance_rad)
-        self.damping = check_positive("damping", damping)
-        self.residual_damping = check_non_negative("residual_damping", residual_damping)
-        self.step_tolerance_rad = check_positive("step_tolerance_rad", step_tolerance_rad)
-        qp_eps = check_positive("qp_eps_abs", qp_eps_abs)
-        qp_rho = check_positive("qp_rho", qp_rho)
-        qp_mu_eq = check_positive("qp_mu_eq", qp_mu_eq)
-        qp_iter = int(check_in_range("qp_max_iterations", qp_max_iterations, 1, 1_000_000))
-        settings = Settings(
-            max_iterations=self.max_iterations,
+        kernel = _kernel_module()
+        self.settings = kernel.Settings(
+            max_iterations=int(check_in_range("max_iterations", max_iterations, 1, 10_000)),
             load_tolerance_m=self.tolerances.load_length_m,
             pitch_tolerance_rad=self.tolerances.pitch_rad,
-            damping=self.damping,
-            residual_damping=self.residual_damping,
-            step_tolerance_rad=self.step_tolerance_rad,
-            qp_eps_abs=qp_eps,
-            qp_max_iterations=qp_iter,
-            qp_rho=qp_rho,
-            qp_mu_eq=qp_mu_eq,
+            damping=check_positive("damping", damping),
+            residual_damping=check_non_negative("residual_damping", residual_damping),
+            step_tolerance_rad=check_positive("step_tolerance_rad", step_tolerance_rad),
+            qp_eps_abs=check_positive("qp_eps_abs", qp_eps_abs),
+            qp_max_iterations=int(check_in_range("qp_max_iterations", qp_max_iterations, 1, 1_000_000)),
+            qp_rho=check_positive("qp_rho", qp_rho),
+            qp_mu_eq=check_positive("qp_mu_eq", qp_mu_eq),
         )
         chain = arm.revolute_chain()
         # the loop itself is compiled (methods/ik/sqp_kernel.cpp): one call per solve
-        self._kernel = SqpKernel(
-            chain.parents, chain.placements, chain.axes, chain.ee_parent, chain.ee_placement, settings
+        self._kernel = kernel.SqpKernel(
+            chain.parents, chain.placements, chain.axes, chain.ee_parent, chain.ee_placement, self.settings
         )
 
     def _solve(self, problem: IKProblem, start: float) -> IKResult:

@@ -12,9 +12,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,7 +39,11 @@ using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 using Mat4 = Eigen::Matrix4d;
 using Mat34 = Eigen::Matrix<double, 3, 4>;
-using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+using DynMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+
+#ifndef SQP_KERNEL_SOURCE_SHA256
+#define SQP_KERNEL_SOURCE_SHA256 "unknown"  // setup.py passes the source's digest
+#endif
 
 // A leader iterate this close to its target needs no further step [m].
 constexpr double kExactM = 1e-9;
@@ -65,6 +72,9 @@ class SqpKernel {
   SqpKernel(const std::vector<int>& parents, const std::vector<Mat4>& placements, const std::vector<Vec3>& axes,
             int ee_parent, const Mat4& ee_placement, const Settings& settings)
       : s_(settings) {
+    if (settings.max_iterations < 1 || settings.qp_max_iterations < 1) {
+      throw std::invalid_argument("max_iterations and qp_max_iterations must be >= 1");
+    }
     if (parents.size() != 4 || placements.size() != 4 || axes.size() != 4) {
       throw std::invalid_argument("SqpKernel needs exactly 4 joints (parents, placements, axes)");
     }
@@ -82,9 +92,9 @@ class SqpKernel {
     ee_id_ = model_.addFrame(pinocchio::Frame("ee", ee_parent, se3_of(ee_placement), pinocchio::OP_FRAME));
     data_ = pinocchio::Data(model_);
     jac6_.setZero(6, 4);
-    a_[0] = RowMat(1, 4);
+    a_[0] = DynMat(1, 4);
     a_[0] << 0.0, 1.0, 1.0, 1.0;
-    a_[1] = RowMat::Zero(2, 4);
+    a_[1] = DynMat::Zero(2, 4);
     a_[1].row(0) << 0.0, 1.0, 1.0, 1.0;
     b_[0] = Eigen::VectorXd::Zero(1);
     b_[1] = Eigen::VectorXd::Zero(2);
@@ -93,6 +103,8 @@ class SqpKernel {
     }
     restore_ = std::make_unique<qp::dense::QP<double>>(new_qp(0, nullptr, nullptr));
   }
+
+  const Settings& settings() const { return s_; }
 
   // End-effector position [m] and translational Jacobian [m/rad] at q (base frame).
   std::pair<Vec3, Mat34> fk_jacobian(const Vec4& q) {
@@ -105,7 +117,7 @@ class SqpKernel {
   std::tuple<Vec4, int> solve(const Vec3& target, Vec4 q, const Vec4& lo, const Vec4& hi, bool follower,
                               const Vec3& leader, double length) {
     const int k = follower ? 1 : 0;
-    RowMat& a = a_[k];
+    DynMat& a = a_[k];
     Eigen::VectorXd& b = b_[k];
     qp::dense::QP<double>& solver = qps_[k];
     const double pitch_ok = 0.1 * s_.pitch_tolerance_rad;
@@ -125,6 +137,11 @@ class SqpKernel {
       to_leader = leader - pos;
       dist = to_leader.norm();
       gap = dist - length;
+    }
+    // a problem whose terms overflow (a leader 1e30 m away) would only feed NaN to ProxSuite,
+    // which then spends its whole iteration budget on it: return the start, to be judged
+    if (!std::isfinite(err2) || !std::isfinite(gap)) {
+      return {q, 0};
     }
     double mu = 1.0, last_step = 0.0;
     int iterations = 0;
@@ -156,6 +173,9 @@ class SqpKernel {
       } else {
         dq = relaxed_step(solver, a, b, l_box, u_box);
       }
+      if (!dq.allFinite()) {
+        break;
+      }
       const double violation = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
                                (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
       const double err2_old = err2;
@@ -166,6 +186,7 @@ class SqpKernel {
       // comparison and halving it would only waste evaluations
       const bool tiny = step <= s_.step_tolerance_rad;
       double alpha = 1.0;
+      bool finite = true;
       for (int h = 0; h < (tiny ? 1 : kMaxHalvings); ++h) {
         q_new = q + alpha * dq;
         std::tie(pos, jac) = fk_jacobian(q_new);
@@ -177,12 +198,19 @@ class SqpKernel {
           dist = to_leader.norm();
           gap = dist - length;
         }
+        finite = std::isfinite(err2) && std::isfinite(gap);
+        if (!finite) {
+          break;
+        }
         const double violation_new = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
                                      (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
         if (tiny || 0.5 * err2 + mu * violation_new <= merit0 + 1e-4 * alpha * slope) {
           break;
         }
         alpha *= 0.5;
+      }
+      if (!finite) {
+        break;  // keep the last finite iterate
       }
       q = q_new;
       if (std::abs(pitch) <= pitch_ok && std::abs(gap) <= length_ok) {
@@ -233,7 +261,7 @@ class SqpKernel {
   // least-violation right-hand side comes from min ||a dq - b||^2 + damping ||dq||^2 over the
   // box; the subproblem (H, g and bounds already loaded) is re-solved with that right-hand side,
   // feasible by construction. Falls back to the restoration step if ProxSuite still fails.
-  Vec4 relaxed_step(qp::dense::QP<double>& solver, const RowMat& a, const Eigen::VectorXd& b, const Vec4& l_box,
+  Vec4 relaxed_step(qp::dense::QP<double>& solver, const DynMat& a, const Eigen::VectorXd& b, const Vec4& l_box,
                     const Vec4& u_box) {
     const Mat4 h = a.transpose() * a + s_.damping * Mat4::Identity();
     const Vec4 g = -(a.transpose() * b);
@@ -250,7 +278,7 @@ class SqpKernel {
     return dq_restore;
   }
 
-  qp::dense::QP<double> new_qp(int n_eq, const RowMat* a, const Eigen::VectorXd* b) const {
+  qp::dense::QP<double> new_qp(int n_eq, const DynMat* a, const Eigen::VectorXd* b) const {
     qp::dense::QP<double> solver(4, n_eq, 0, true);
     solver.settings.eps_abs = s_.qp_eps_abs;
     solver.settings.eps_rel = 0.0;
@@ -275,7 +303,7 @@ class SqpKernel {
   pinocchio::Data data_;
   pinocchio::FrameIndex ee_id_ = 0;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jac6_;
-  RowMat a_[2];
+  DynMat a_[2];
   Eigen::VectorXd b_[2];
   std::vector<qp::dense::QP<double>> qps_;
   std::unique_ptr<qp::dense::QP<double>> restore_;
@@ -285,16 +313,28 @@ class SqpKernel {
 
 PYBIND11_MODULE(_sqp_kernel, m) {
   m.doc() = "The compiled SQP loop of methods.ik.proxsuite_sqp.ProxsuiteSQP (Pinocchio + ProxSuite).";
+  m.attr("SOURCE_SHA256") = SQP_KERNEL_SOURCE_SHA256;
   py::class_<Settings>(m, "Settings")
       .def(py::init<int, double, double, double, double, double, double, int, double, double>(),
            py::arg("max_iterations"), py::arg("load_tolerance_m"), py::arg("pitch_tolerance_rad"), py::arg("damping"),
            py::arg("residual_damping"), py::arg("step_tolerance_rad"), py::arg("qp_eps_abs"),
-           py::arg("qp_max_iterations"), py::arg("qp_rho"), py::arg("qp_mu_eq"));
+           py::arg("qp_max_iterations"), py::arg("qp_rho"), py::arg("qp_mu_eq"))
+      .def_readonly("max_iterations", &Settings::max_iterations)
+      .def_readonly("load_tolerance_m", &Settings::load_tolerance_m)
+      .def_readonly("pitch_tolerance_rad", &Settings::pitch_tolerance_rad)
+      .def_readonly("damping", &Settings::damping)
+      .def_readonly("residual_damping", &Settings::residual_damping)
+      .def_readonly("step_tolerance_rad", &Settings::step_tolerance_rad)
+      .def_readonly("qp_eps_abs", &Settings::qp_eps_abs)
+      .def_readonly("qp_max_iterations", &Settings::qp_max_iterations)
+      .def_readonly("qp_rho", &Settings::qp_rho)
+      .def_readonly("qp_mu_eq", &Settings::qp_mu_eq);
   py::class_<SqpKernel>(m, "SqpKernel")
       .def(py::init<const std::vector<int>&, const std::vector<Mat4>&, const std::vector<Vec3>&, int, const Mat4&,
                     const Settings&>(),
            py::arg("parents"), py::arg("placements"), py::arg("axes"), py::arg("ee_parent"), py::arg("ee_placement"),
            py::arg("settings"))
+      .def_property_readonly("settings", &SqpKernel::settings, "The settings the kernel was built with.")
       .def("fk_jacobian", &SqpKernel::fk_jacobian, py::arg("q"),
            "End-effector position [m] and translational Jacobian [m/rad] at q, in the base frame.")
       .def("solve", &SqpKernel::solve, py::arg("target"), py::arg("q"), py::arg("lo"), py::arg("hi"),

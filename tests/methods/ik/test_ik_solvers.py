@@ -139,7 +139,9 @@ def test_solvers_agree_on_the_leader(u, step):
     _, q_prev, target = problem
     a, b = solver("proxsuite").solve_leader(target, q_prev, DT_S), solver("slsqp").solve_leader(target, q_prev, DT_S)
     assert a.feasible and b.feasible
-    np.testing.assert_allclose(a.position, b.position, atol=1e-6)
+    # the target is reachable by construction: the SQP gets there, at least as close as SLSQP,
+    # which may stop anywhere inside its tolerance (seen: 3.4e-5 m; so no test of equal positions)
+    assert a.target_residual_m <= 1e-6
     assert a.target_residual_m <= b.target_residual_m + 1e-9
 
 
@@ -213,3 +215,15 @@ def test_q_prev_far_outside_limits_is_reported(name):
     result = solver(name).solve_leader(np.array([0.2, 0.0, 0.2]), q_prev, DT_S)
     assert not result.feasible and result.status == IKStatus.EMPTY_BOUNDS
     assert result.q[0] == pytest.approx(q_prev[0] - 0.32)
+
+
+@pytest.mark.parametrize("name", SOLVERS)
+def test_a_non_finite_iterate_is_a_numerical_failure_not_a_solution(name):
+    """A leader 1e30 m away makes the load-length terms overflow; NaN must not pass as solved."""
+    a = arm()
+    q_prev = np.array([0.0, -0.3, 0.4, -0.1])
+    result = solver(name).solve_follower(a.fk(q_prev), np.array([1e30, 0.0, 0.0]), LOAD_M, q_prev, DT_S)
+    assert not result.feasible
+    assert np.isfinite(result.q).all()
+    assert np.all(result.q >= a.lower) and np.all(result.q <= a.upper)
+    assert np.all(np.abs(result.q - q_prev) <= a.velocity_limit * DT_S + 1e-12)

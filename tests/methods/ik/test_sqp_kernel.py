@@ -1,6 +1,7 @@
 """The compiled SQP loop: the same kinematics as ArmModel, and its inputs checked."""
 
 import functools
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -74,10 +75,46 @@ def test_kernel_refuses_a_tree_it_cannot_hold():
     c = arm().revolute_chain()
     with pytest.raises(ValueError, match="exactly 4 joints"):
         SqpKernel(c.parents[:3], c.placements[:3], c.axes[:3], 3, c.ee_placement, SETTINGS)
-    with pytest.raises(ValueError, match="joint 2 has parent 5, allowed 0..1"):
+    with pytest.raises(ValueError, match=re.escape("joint 2 has parent 5, allowed 0..1")):
         SqpKernel([0, 5, 2, 3], c.placements, c.axes, c.ee_parent, c.ee_placement, SETTINGS)
-    with pytest.raises(ValueError, match="end-effector parent joint must be in 0..4, got 7"):
+    with pytest.raises(ValueError, match=re.escape("end-effector parent joint must be in 0..4, got 7")):
         SqpKernel(c.parents, c.placements, c.axes, 7, c.ee_placement, SETTINGS)
+    with pytest.raises(ValueError, match="max_iterations and qp_max_iterations must be >= 1"):
+        SqpKernel(c.parents, c.placements, c.axes, c.ee_parent, c.ee_placement, Settings(0, *[1.0] * 6, 1, 1.0, 1.0))
+
+
+def test_every_setting_reaches_the_kernel_in_its_place():
+    values = {
+        "max_iterations": 7,
+        "load_tolerance_m": 2e-7,
+        "pitch_tolerance_rad": 3e-7,
+        "damping": 4e-8,
+        "residual_damping": 0.5,
+        "step_tolerance_rad": 6e-6,
+        "qp_eps_abs": 7e-11,
+        "qp_max_iterations": 80,
+        "qp_rho": 9e-9,
+        "qp_mu_eq": 1.1e-5,
+    }
+    solver = ProxsuiteSQP(arm(), tolerance_m=1e-4, **values)
+    for source in (solver.settings, solver._kernel.settings):
+        assert {name: getattr(source, name) for name in values} == values
+    with pytest.raises(AttributeError):
+        solver.settings.damping = 1.0
+
+
+def test_a_kernel_built_from_another_source_is_refused(tmp_path, monkeypatch):
+    from methods.ik import proxsuite_sqp
+
+    edited = tmp_path / "sqp_kernel.cpp"
+    edited.write_bytes(proxsuite_sqp._KERNEL_SOURCE.read_bytes() + b"// edited\n")
+    monkeypatch.setattr(proxsuite_sqp, "_KERNEL_SOURCE", edited)
+    proxsuite_sqp._kernel_module.cache_clear()
+    try:
+        with pytest.raises(ImportError, match=re.escape("rebuild it with `pip install -e .`")):
+            ProxsuiteSQP(arm())
+    finally:
+        proxsuite_sqp._kernel_module.cache_clear()
 
 
 def test_solver_settings_reach_the_kernel():
