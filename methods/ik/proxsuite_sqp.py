@@ -146,18 +146,14 @@ class ProxsuiteSQP(IKSolverBase):
     def _solve(self, problem: IKProblem, start: float) -> IKResult:
         if problem.bounds_empty:
             return problem.result(self.arm, problem.q_prev, self.tolerances, 0, time.perf_counter() - start)
-        if problem.is_follower:
-            q, iterations = self._kernel.solve(
-                problem.target,
-                problem.start(),
-                problem.box_lower,
-                problem.box_upper,
-                True,
-                problem.leader_ee,
-                problem.load_length_m,
-            )
-        else:
-            q, iterations = self._kernel.solve(
-                problem.target, problem.start(), problem.box_lower, problem.box_upper, False, _NO_LEADER, 0.0
-            )
+        follower = problem.is_follower
+        q, iterations = self._kernel.solve(
+            problem.target,
+            problem.start(),
+            problem.box_lower,
+            problem.box_upper,
+            follower,
+            problem.leader_ee if follower else _NO_LEADER,
+            problem.load_length_m if follower else 0.0,
+        )
         return problem.result(self.arm, q, self.tolerances, iterations, time.perf_counter() - start)
