@@ -10,7 +10,7 @@ from types import ModuleType
 
 import numpy as np
 
-from methods.errors import check_in_range, check_non_negative, check_positive
+from methods.errors import ConfigError, check_in_range, check_non_negative, check_positive
 from methods.ik.arm_model import ArmModel
 from methods.ik.ik_problem import IKProblem
 from methods.ik.ik_result import IKResult
@@ -30,21 +30,24 @@ def _kernel_module() -> ModuleType:
     """The compiled ``methods.ik._sqp_kernel``, checked to be built from the source beside it.
 
     Raises:
-        ImportError: The module is not built, or ``sqp_kernel.cpp`` changed since it was.
+        ConfigError: (key ``name``) The module is not built, or ``sqp_kernel.cpp`` changed since
+            it was: ``ik=proxsuite`` cannot run in this install (``ik=slsqp`` can).
     """
     try:
         from methods.ik import _sqp_kernel
     except ImportError as exc:
-        raise ImportError(
-            "methods.ik._sqp_kernel (the compiled SQP loop of ik=proxsuite) is not built; install the "
-            "project with `pip install -e .` (needs a C++17 compiler), or use ik=slsqp"
+        raise ConfigError(
+            "name",
+            "proxsuite's compiled SQP loop (methods.ik._sqp_kernel) is not built; install the project with "
+            "`pip install -e .` (needs a C++17 compiler), or use ik=slsqp",
         ) from exc
     if _KERNEL_SOURCE.is_file():
         digest = hashlib.sha256(_KERNEL_SOURCE.read_bytes()).hexdigest()
         if digest != _sqp_kernel.SOURCE_SHA256:
-            raise ImportError(
-                f"methods.ik._sqp_kernel was built from another {_KERNEL_SOURCE.name} than the one in "
-                f"{_KERNEL_SOURCE.parent}; rebuild it with `pip install -e .`"
+            raise ConfigError(
+                "name",
+                f"proxsuite's compiled SQP loop was built from another {_KERNEL_SOURCE.name} than the one in "
+                f"{_KERNEL_SOURCE.parent}; rebuild it with `pip install -e .`, or use ik=slsqp",
             )
     return _sqp_kernel
 
@@ -103,8 +106,8 @@ class ProxsuiteSQP(IKSolverBase):
         tolerances: The acceptance thresholds `IKProblem.result` judges with.
 
     Raises:
-        ConfigError: A parameter out of range.
-        ImportError: The kernel is not built, or not from the source beside it.
+        ConfigError: A parameter out of range, or (key ``name``) the kernel is not built, or not from
+            the source beside it.
     """
 
     def __init__(

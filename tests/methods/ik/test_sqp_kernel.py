@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from methods.errors import IKError
+from methods.errors import ConfigError, IKError
 from methods.ik._sqp_kernel import Settings, SqpKernel
 from methods.ik.arm_model import ARM_JOINT_NAMES, EE_FRAME, ArmModel
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
@@ -111,7 +111,7 @@ def test_a_kernel_built_from_another_source_is_refused(tmp_path, monkeypatch):
     monkeypatch.setattr(proxsuite_sqp, "_KERNEL_SOURCE", edited)
     proxsuite_sqp._kernel_module.cache_clear()
     try:
-        with pytest.raises(ImportError, match=re.escape("rebuild it with `pip install -e .`")):
+        with pytest.raises(ConfigError, match=re.escape("rebuild it with `pip install -e .`, or use ik=slsqp")):
             ProxsuiteSQP(arm())
     finally:
         proxsuite_sqp._kernel_module.cache_clear()
