@@ -129,3 +129,24 @@ def test_an_experiment_preset_without_multirun_warns_that_it_runs_one_trial(tmp_
     assert proc.returncode == 0, proc.stderr
     assert "warning: experiment=paper defines a sweep (method=png,rrt,mpc, seed=range(10)); without -m" in proc.stderr
     assert (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_a_stale_sqp_kernel_is_one_line_not_a_traceback(tmp_path):
+    """ik=proxsuite with a kernel built from another sqp_kernel.cpp: the CLI's one line, exit 2."""
+    from methods.ik import proxsuite_sqp
+
+    edited = tmp_path / "sqp_kernel.cpp"
+    edited.write_bytes(proxsuite_sqp._KERNEL_SOURCE.read_bytes() + b"// edited\n")
+    code = (
+        "import pathlib, runpy, sys\n"
+        "from methods.ik import proxsuite_sqp\n"
+        f"proxsuite_sqp._KERNEL_SOURCE = pathlib.Path({str(edited)!r})\n"
+        f"sys.argv = ['bench', 'sim=kinematic', 'hydra.run.dir={tmp_path}/run']\n"
+        "runpy.run_module('bench', run_name='__main__')\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("error: ik.name: ") and "rebuild it with `pip install -e .`" in lines[0]
+    assert not (tmp_path / "run" / "metrics.json").exists()
