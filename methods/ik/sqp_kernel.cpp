@@ -113,6 +113,41 @@ class SqpKernel {
     return {pos, jac6_.topRows<3>()};
   }
 
+  // The problem's terms at one iterate: kinematics, target error, pitch and (follower) load length.
+  struct Point {
+    Vec3 pos = Vec3::Zero();
+    Mat34 jac = Mat34::Zero();
+    Vec3 err = Vec3::Zero();
+    double err2 = 0.0;
+    double pitch = 0.0;
+    Vec3 to_leader = Vec3::Zero();
+    double dist = 0.0;
+    double gap = 0.0;  // ||leader - pos|| - length; 0 for the leader's problem
+    bool finite() const { return std::isfinite(err2) && std::isfinite(gap); }
+  };
+
+  Point evaluate(const Vec4& q, const Vec3& target, bool follower, const Vec3& leader, double length) {
+    Point p;
+    std::tie(p.pos, p.jac) = fk_jacobian(q);
+    p.err = p.pos - target;
+    p.err2 = p.err.squaredNorm();
+    p.pitch = q[1] + q[2] + q[3];
+    if (follower) {
+      p.to_leader = leader - p.pos;
+      p.dist = p.to_leader.norm();
+      p.gap = p.dist - length;
+    }
+    return p;
+  }
+
+  // d/dq ||leader - fk(q)|| = -(leader - fk)^T J / ||leader - fk|| (the first Jacobian row at dist 0).
+  static Eigen::RowVector4d length_row(const Point& p) {
+    if (p.dist > 1e-12) {
+      return -(p.to_leader.transpose() * p.jac) / p.dist;
+    }
+    return -p.jac.row(0);
+  }
+
   // SQP from q (already inside [lo, hi]); returns (q, iterations). A follower has leader_ee.
   std::tuple<Vec4, int> solve(const Vec3& target, Vec4 q, const Vec4& lo, const Vec4& hi, bool follower,
                               const Vec3& leader, double length) {
@@ -127,41 +162,31 @@ class SqpKernel {
     const double pitch_floor = 0.01 * pitch_ok;
     const double length_floor = 0.01 * length_ok;
 
-    auto [pos, jac] = fk_jacobian(q);
-    Vec3 err = pos - target;
-    double err2 = err.squaredNorm();
-    double pitch = q[1] + q[2] + q[3];
-    Vec3 to_leader = Vec3::Zero();
-    double dist = 0.0, gap = 0.0;
-    if (follower) {
-      to_leader = leader - pos;
-      dist = to_leader.norm();
-      gap = dist - length;
-    }
+    Point cur = evaluate(q, target, follower, leader, length);
     // a problem whose terms overflow (a leader 1e30 m away) would only feed NaN to ProxSuite,
     // which then spends its whole iteration budget on it: return the start, to be judged
-    if (!std::isfinite(err2) || !std::isfinite(gap)) {
+    if (!cur.finite()) {
       return {q, 0};
     }
+    auto violation = [&](const Point& p) {
+      return (std::abs(p.pitch) > pitch_floor ? std::abs(p.pitch) : 0.0) +
+             (std::abs(p.gap) > length_floor ? std::abs(p.gap) : 0.0);
+    };
     double mu = 1.0, last_step = 0.0;
     int iterations = 0;
     Mat4 hess;
     Vec4 grad, l_box, u_box, dq, q_new;
     while (iterations < s_.max_iterations) {
       ++iterations;
-      hess.noalias() = jac.transpose() * jac;
-      hess.diagonal().array() += s_.damping + s_.residual_damping * err2;
-      grad.noalias() = jac.transpose() * err;
-      b[0] = -pitch;
+      hess.noalias() = cur.jac.transpose() * cur.jac;
+      hess.diagonal().array() += s_.damping + s_.residual_damping * cur.err2;
+      grad.noalias() = cur.jac.transpose() * cur.err;
+      b[0] = -cur.pitch;
       l_box = lo - q;
       u_box = hi - q;
       if (follower) {
-        if (dist > 1e-12) {
-          a.row(1) = -(to_leader.transpose() * jac) / dist;
-        } else {
-          a.row(1) = -jac.row(0);
-        }
-        b[1] = -gap;
+        a.row(1) = length_row(cur);
+        b[1] = -cur.gap;
         solver.update(hess, grad, a, b, std::nullopt, std::nullopt, std::nullopt, l_box, u_box);
       } else {
         solver.update(hess, grad, std::nullopt, b, std::nullopt, std::nullopt, std::nullopt, l_box, u_box);
@@ -176,60 +201,45 @@ class SqpKernel {
       if (!dq.allFinite()) {
         break;
       }
-      const double violation = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
-                               (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
-      const double err2_old = err2;
-      const double merit0 = 0.5 * err2 + mu * violation;
-      const double slope = std::min(grad.dot(dq) - mu * violation, 0.0);
+      const double err2_old = cur.err2;
+      const double violation0 = violation(cur);
+      const double merit0 = 0.5 * cur.err2 + mu * violation0;
+      const double slope = std::min(grad.dot(dq) - mu * violation0, 0.0);
       const double step = dq.cwiseAbs().maxCoeff();
       // a step below tolerance is taken as it is: at the solution round-off decides the merit
       // comparison and halving it would only waste evaluations
       const bool tiny = step <= s_.step_tolerance_rad;
       double alpha = 1.0;
-      bool finite = true;
+      Point trial;
       for (int h = 0; h < (tiny ? 1 : kMaxHalvings); ++h) {
         q_new = q + alpha * dq;
-        std::tie(pos, jac) = fk_jacobian(q_new);
-        err = pos - target;
-        err2 = err.squaredNorm();
-        pitch = q_new[1] + q_new[2] + q_new[3];
-        if (follower) {
-          to_leader = leader - pos;
-          dist = to_leader.norm();
-          gap = dist - length;
+        trial = evaluate(q_new, target, follower, leader, length);
+        if (!trial.finite()) {
+          return {q, iterations};  // the last finite iterate (no closing projection)
         }
-        finite = std::isfinite(err2) && std::isfinite(gap);
-        if (!finite) {
-          break;
-        }
-        const double violation_new = (std::abs(pitch) > pitch_floor ? std::abs(pitch) : 0.0) +
-                                     (std::abs(gap) > length_floor ? std::abs(gap) : 0.0);
-        if (tiny || 0.5 * err2 + mu * violation_new <= merit0 + 1e-4 * alpha * slope) {
+        if (tiny || 0.5 * trial.err2 + mu * violation(trial) <= merit0 + 1e-4 * alpha * slope) {
           break;
         }
         alpha *= 0.5;
       }
-      if (!finite) {
-        break;  // keep the last finite iterate
-      }
       q = q_new;
-      if (std::abs(pitch) <= pitch_ok && std::abs(gap) <= length_ok) {
-        if (!follower && err2 <= kExactM * kExactM) {
+      cur = trial;
+      if (std::abs(cur.pitch) <= pitch_ok && std::abs(cur.gap) <= length_ok) {
+        if (!follower && cur.err2 <= kExactM * kExactM) {
           break;
         }
         // distance to the solution from the contraction of full steps (linear convergence)
         const double rate = (alpha == 1.0 && last_step > 0.0) ? std::min(step / last_step, 0.9) : 0.9;
         const double remaining = alpha == 1.0 ? step * rate / (1.0 - rate) : step;
         // ... except while a leader's residual still collapses (quadratic convergence)
-        if ((tiny || remaining <= s_.step_tolerance_rad) && (follower || err2 > 0.25 * err2_old)) {
+        if ((tiny || remaining <= s_.step_tolerance_rad) && (follower || cur.err2 > 0.25 * err2_old)) {
           break;
         }
       }
       last_step = alpha * step;
     }
-    if (follower && dist > 1e-12 && std::abs(gap) <= length_ok && std::abs(pitch) <= pitch_ok) {
-      const Eigen::RowVector4d row = -(to_leader.transpose() * jac) / dist;
-      q = onto_equalities(q, pitch, gap, row.transpose(), lo, hi);
+    if (follower && cur.dist > 1e-12 && std::abs(cur.gap) <= length_ok && std::abs(cur.pitch) <= pitch_ok) {
+      q = onto_equalities(q, cur.pitch, cur.gap, length_row(cur).transpose(), lo, hi);
     }
     return {q, iterations};
   }
