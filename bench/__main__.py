@@ -87,7 +87,7 @@ def run(cfg: DictConfig) -> float | list[float]:
 
 def _check_hardware(cfg: dict) -> int:
     """``hardware.check=true``: ping every device, print what answered, exit 0 only if all are well."""
-    from bench.components import robot_limits
+    from bench.trial_builder import robot_limits
     from hardware import check_devices, format_reports
 
     reports = check_devices(cfg["hardware"], robot_limits(cfg["robot"]))

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from methods.backend import Backend, BackendContext
+from methods.backend_protocol import Backend, BackendContext
 from methods.conditions import (
     CommandDelay,
     ConditionLevels,
@@ -159,7 +159,7 @@ def make_conditioned_backend(
 
     Args:
         name: ``sim.name``.
-        sim_settings: The ``sim`` group's checked settings (`bench.backends.SIMS`).
+        sim_settings: The ``sim`` group's checked settings (`bench.sim_registry.SIMS`).
         build: Builds the backend from (possibly disturbed) ``sim`` settings.
         context: What the harness gives the backend.
         settings: The ``conditions``.

@@ -121,7 +121,7 @@ def check_point(composer: ConfigComposer, point: Sequence[str], swept: set[str] 
 
 def check_trial(container: Mapping[str, Any]) -> None:
     """Check every group's settings as the trial will read them (nothing built): `ConfigError` on a bad value."""
-    from bench.components import parse_config
+    from bench.trial_builder import parse_config
 
     parse_config(container)
 

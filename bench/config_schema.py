@@ -3,7 +3,7 @@
 The YAML files in ``conf/`` hold every value; a schema holds the types (and the defaults of
 optional keys, None), so a value of the wrong type (``dt_s=abc``) or a key the choice does not
 have fails at composition with the key's name. Ranges are checked by the settings themselves
-(`bench.components.parse_config`). One dataclass per choice, so the types are written once.
+(`bench.trial_builder.parse_config`). One dataclass per choice, so the types are written once.
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ def _trial_schema() -> type:
 @functools.cache
 def register_schemas() -> None:
     """Store every schema under the names the YAML defaults lists refer to."""
-    from bench.components import REGISTRIES
+    from bench.group_registries import REGISTRIES
     from methods.conditions import ConditionSettings
     from methods.planning.config_schema import PlannerSchema, ScenarioSchema
 

@@ -143,12 +143,12 @@ def mpc_period(periods: int) -> Figure:
     """One SLQ MPC control period for both robots, N = 20, warm-started on the paper scenario [ms]."""
     import numpy as np
 
-    from methods.base.omx_kinematics import OmxKinematics
-    from methods.base.reference_trajectory import ReferenceTrajectory
-    from methods.base.slq_mpc import SlqMpc
-    from methods.base.unicycle import integrate_unicycle
     from methods.ik.arm_model import ArmModel
+    from methods.mpc.omx_kinematics import OmxKinematics
+    from methods.mpc.reference_trajectory import ReferenceTrajectory
+    from methods.mpc.slq_mpc import SlqMpc
     from methods.robot_state import Pose2D
+    from methods.unicycle import integrate_unicycle
     from sims.assets import urdf_path
 
     def paper_path(r: float, n_line: int = 5, n_arc: int = 20, z: float = 0.2) -> np.ndarray:

@@ -11,12 +11,12 @@ from typing import Any
 
 import numpy as np
 
-from bench.components import TrialParts, parse_config
 from bench.deferred_interrupt import deferred_interrupt
 from bench.metrics import compute_metrics
 from bench.step_record import RobotStepRecord, StepRecord
+from bench.trial_builder import TrialParts, parse_config
 from bench.trial_sink import TrialSink
-from methods.backend import Backend, BackendContext, RobotLimits
+from methods.backend_protocol import Backend, BackendContext, RobotLimits
 from methods.control.trial_controller import ControllerStep, Observation, TrialController
 from methods.errors import HarnessError, PlanningError
 from methods.planning.desired_curves import desired_trajectories

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.errors import ConfigError, check_choice, check_in_range, check_non_negative, check_positive
 from methods.planning.desired_curves import REFERENCES
 

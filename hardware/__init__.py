@@ -1,6 +1,6 @@
 """The real robots behind the backend protocol: Dynamixel Protocol 2.0 (dynamixel_sdk), OpenCR, CANopen.
 
-`make_backend` builds the `HardwareBackend` of ``sim=hardware``; `check_devices` serves
+`HardwareBackend` is the backend of ``sim=hardware``; `check_devices` serves
 ``hardware.check=true``. The emulators (``hardware=emulated``) live in `hardware.emulation`,
 the safety layer in `hardware.safety`, the bus drivers in `hardware.drivers`.
 """
@@ -15,7 +15,6 @@ _HOME = {
     "format_reports": "hardware.device_check",
     "DeviceReport": "hardware.drivers.robot_io",
     "HardwareBackend": "hardware.hardware_backend",
-    "make_backend": "hardware.hardware_backend",
     "HardwareConfig": "hardware.hardware_config",
     "Lifecycle": "hardware.lifecycle",
     "LifecycleState": "hardware.lifecycle",
@@ -33,7 +32,6 @@ __all__ = [
     "WheelOdometry",
     "check_devices",
     "format_reports",
-    "make_backend",
 ]
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from hardware.drivers.robot_io import DeviceReport
 from hardware.hardware_config import HardwareConfig
 from hardware.robot_io_factory import build_emulated_rig, build_robot_ios
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.errors import HardwareFault
 
 #: Geometry and limits used only to build the drivers for a check (nothing is commanded).

@@ -17,7 +17,7 @@ from hardware.period_exchange import Verdict, verdict
 from hardware.safety.safe_stop import HARD, SOFT
 from hardware.start_move import move_arms_to_start
 from hardware.trial_timing import TrialTiming
-from methods.backend import BackendContext
+from methods.backend_protocol import BackendContext
 from methods.errors import BackendError, HardwareFault
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 
@@ -43,6 +43,19 @@ class HardwareBackend(HardwareSession):
         config: ``hardware`` settings.
         context: What the harness knows of the robots.
     """
+
+    @classmethod
+    def from_config(
+        cls, sim_cfg: Mapping[str, Any], hardware_cfg: Mapping[str, Any], context: BackendContext
+    ) -> HardwareBackend:
+        """The backend of the ``sim=hardware`` and ``hardware`` groups, given as plain mappings.
+
+        Args:
+            sim_cfg: The ``sim`` group (``name: hardware``, pacing and safety thresholds).
+            hardware_cfg: The ``hardware`` group (kind, ports, IDs, robots, faults).
+            context: What the harness knows of the robots.
+        """
+        return cls(TrialTiming.from_config(sim_cfg), HardwareConfig.from_config(hardware_cfg, context.dt_s), context)
 
     def reset(self, poses: Sequence[Pose2D], joints: Sequence[np.ndarray]) -> StepResult:
         """Take the robots where the operator placed them (odometry origin) and move the arms to ``joints`` slowly."""
@@ -230,18 +243,3 @@ class HardwareBackend(HardwareSession):
             true_pose = self.rig.true_pose(name) if self.rig is not None else pose
             states.append(RobotState(pose, true_pose, joints, arm.ee_world(pose, joints), v, omega))
         return states[0], states[1]
-
-
-def make_backend(
-    sim_cfg: Mapping[str, Any], hardware_cfg: Mapping[str, Any], context: BackendContext
-) -> HardwareBackend:
-    """Build the hardware backend from the ``sim=hardware`` and ``hardware`` groups.
-
-    Args:
-        sim_cfg: The ``sim`` group (``name: hardware``, pacing and safety thresholds).
-        hardware_cfg: The ``hardware`` group (kind, ports, IDs, robots, faults).
-        context: What the harness knows of the robots.
-    """
-    timing = TrialTiming.from_config(sim_cfg)
-    config = HardwareConfig.from_config(hardware_cfg, context.dt_s)
-    return HardwareBackend(timing, config, context)

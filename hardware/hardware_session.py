@@ -26,7 +26,7 @@ from hardware.safety.safe_stop import HARD, SOFT, SafeStopReport, safe_stop
 from hardware.timing_stats import TimingStats
 from hardware.trial_timing import TrialTiming
 from hardware.wheel_odometry import WheelOdometry
-from methods.backend import BackendContext
+from methods.backend_protocol import BackendContext
 from methods.errors import ConfigError, HardwareFault
 from methods.robot_state import RobotState
 

@@ -13,7 +13,7 @@ from hardware.drivers.robot_io import RobotIO
 from hardware.drivers.xm430_bus import Xm430Bus
 from hardware.emulation.emulated_rig import EmulatedRig
 from hardware.hardware_config import ROBOTS, HardwareConfig
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.errors import ConfigError
 
 

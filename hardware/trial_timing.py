@@ -12,7 +12,7 @@ from typing import Any
 import yaml
 
 from hardware.hardware_config import int_key, reject_unknown
-from methods.backend import BackendCapabilities
+from methods.backend_protocol import BackendCapabilities
 from methods.errors import ConfigError, check_in_range, check_non_negative, check_positive
 
 

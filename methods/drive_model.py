@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend import RobotLimits
-from methods.base.unicycle import integrate_unicycle
+from methods.backend_protocol import RobotLimits
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 
 #: (v [m/s], omega [rad/s]).
 Twist = tuple[float, float]

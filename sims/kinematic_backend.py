@@ -7,11 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend import BackendCapabilities, BackendContext
-from methods.base.unicycle import integrate_unicycle
+from methods.backend_protocol import BackendCapabilities, BackendContext
 from methods.drive_model import DriveModel
 from methods.errors import BackendError, ConfigError
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
+from methods.unicycle import integrate_unicycle
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from methods.backend import BackendContext
+from methods.backend_protocol import BackendContext
 from methods.errors import BackendError, ConfigError
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 from sims.pybullet_config import PybulletConfig
@@ -54,6 +54,16 @@ class PybulletBackend:
         ConfigError: ``render`` without a run directory.
         BackendError: PyBullet could not start or the URDF lacks what the backend needs.
     """
+
+    @classmethod
+    def from_config(cls, sim_cfg: Mapping[str, Any], context: BackendContext) -> PybulletBackend:
+        """The backend of the ``sim=pybullet`` group, given as a plain mapping.
+
+        Raises:
+            ConfigError: A key of the group is missing, unknown or out of range, or the physics
+                rate does not divide the control period into whole physics steps.
+        """
+        return cls(PybulletConfig.from_mapping(sim_cfg, context.dt_s), context)
 
     def __init__(self, config: PybulletConfig, context: BackendContext) -> None:
         if config.render and context.run_dir is None:
@@ -332,16 +342,6 @@ class PybulletBackend:
             # The viewer plays in real time.
             time.sleep(max(0.0, self.dt_s - (time.perf_counter() - self._last_shown)))
             self._last_shown = time.perf_counter()
-
-
-def make_backend(sim_cfg: Mapping[str, Any], context: BackendContext) -> PybulletBackend:
-    """Build the PyBullet backend from its config group (``sim=pybullet``).
-
-    Raises:
-        ConfigError: A key of the group is missing, unknown or out of range, or the physics
-            rate does not divide the control period into whole physics steps.
-    """
-    return PybulletBackend(PybulletConfig.from_mapping(sim_cfg, context.dt_s), context)
 
 
 def _ee_distance(reading: StepResult) -> float:

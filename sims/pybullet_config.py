@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from methods.backend import BackendCapabilities
+from methods.backend_protocol import BackendCapabilities
 from methods.errors import ConfigError, check_choice, check_in_range, check_non_negative, check_positive
 
 #: Where the controllers' base pose comes from.

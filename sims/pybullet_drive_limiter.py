@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.drive_model import DriveModel
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.errors import BackendError
 from methods.ik.arm_model import ARM_JOINT_NAMES, EE_FRAME
 from methods.robot_state import Pose2D, wrap_angle

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from methods.base.unicycle import integrate_unicycle
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 
 
 class PybulletWheelOdometry:

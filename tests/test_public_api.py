@@ -5,7 +5,8 @@ import importlib
 import pytest
 
 PACKAGES = [
-    "bench", "methods", "methods.base", "methods.control", "methods.sync", "methods.ik", "methods.planning", "sims",
+    "bench", "methods", "methods.base_tracking", "methods.mpc", "methods.control", "methods.sync", "methods.ik",
+    "methods.planning", "methods.conditions", "sims",
     "hardware",
     "hardware.protocol", "hardware.emulation", "hardware.drivers", "hardware.safety",
 ]

@@ -11,5 +11,5 @@ v_min_mps: 0.0                                 # sampled linear velocity range [
 v_max_mps: ${robot.max_linear_mps}
 omega_max_radps: ${robot.max_angular_radps}    # sampled angular velocity in [-omega_max, omega_max] [rad/s]
 # reach_circle: J = |d - rho_d| (eq. 14, as printed); nearest: J = d (the paper's prose). Eq. 14 can
-# hover just outside the reach circle for many periods (see methods/base/rrt_sampling.py).
+# hover just outside the reach circle for many periods (see methods/base_tracking/rrt_sampling.py).
 objective: reach_circle

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.drive_model import DriveModel
 from methods.errors import check_positive
 from methods.robot_state import RobotCommand

@@ -16,9 +16,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from methods.base.unicycle import STRAIGHT_LINE_THRESHOLD_RAD
 from methods.drive_model import mean_rate_limited
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult, wrap_angle
+from methods.unicycle import STRAIGHT_LINE_THRESHOLD_RAD
 
 
 class DelayCompensation:
@@ -77,7 +77,7 @@ class DelayCompensation:
 
 
 def _arc(x: float, y: float, theta: float, v: float, omega: float, dt_s: float) -> tuple[float, float, float]:
-    """`methods.base.unicycle.integrate_unicycle_batch` for one pose, in scalars (a test holds them equal)."""
+    """`methods.unicycle.integrate_unicycle_batch` for one pose, in scalars (a test holds them equal)."""
     dtheta = omega * dt_s
     distance = v * dt_s
     half = 0.5 * dtheta

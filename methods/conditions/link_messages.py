@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.base.unicycle import integrate_unicycle
 from methods.robot_state import Pose2D
 from methods.sync.sync_policy import SyncDecision
+from methods.unicycle import integrate_unicycle
 
 
 @dataclass(frozen=True)

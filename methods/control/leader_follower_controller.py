@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from methods.backend import RobotLimits
-from methods.base.base_controller import BaseController
+from methods.backend_protocol import RobotLimits
+from methods.base_tracking.base_controller import BaseController
 from methods.control.trial_controller import ControllerEvent, ControllerStep, EventLog, Observation
 from methods.drive_model import DriveModel
 from methods.errors import IKError

@@ -7,11 +7,11 @@ from typing import Any
 
 import numpy as np
 
-from methods.base.whole_body_controller import WholeBodyController
 from methods.control.leader_follower_controller import START_PERIOD_S
 from methods.control.trial_controller import ControllerEvent, ControllerStep, Observation
 from methods.errors import IKError
 from methods.ik.leader_follower_ik import LeaderFollowerIK
+from methods.mpc.whole_body_controller import WholeBodyController
 from methods.robot_state import Pose2D, RobotCommand
 
 
@@ -20,7 +20,7 @@ class WholeBodyMpcController:
 
     Args:
         waypoints: (2, n_d, 3) both robots' desired end-effector trajectories [m].
-        robots: robot1's and robot2's whole-body controllers (`methods.base.slq_mpc.SlqMpc`).
+        robots: robot1's and robot2's whole-body controllers (`methods.mpc.slq_mpc.SlqMpc`).
         ik: The leader-follower IK, used once: the arms' start posture holding the rod.
         load_length_m: The rod's length l [m].
         home_joints: (4,) the posture the start posture is solved from [rad].

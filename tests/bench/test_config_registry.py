@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from bench.components import REGISTRIES, parse_config
 from bench.config_check import compose_config
+from bench.group_registries import REGISTRIES
 from bench.project_files import CONF_DIR
 from bench.trial import Trial
+from bench.trial_builder import parse_config
 from bench.trial_settings import RobotSettings, TrialSettings
 from methods.errors import ConfigError
 
@@ -52,10 +53,10 @@ def test_each_value_is_written_once_in_the_choice_yaml(settings, path):
 
 #: Components whose keyword defaults (for use without the harness) must equal the values conf/ sets.
 def _components():
-    from methods.base.rrt_sampling import RrtSampling
-    from methods.base.slq_mpc import SlqMpc
+    from methods.base_tracking.rrt_sampling import RrtSampling
     from methods.ik.proxsuite_sqp import ProxsuiteSQP
     from methods.ik.slsqp_ik import SlsqpIK
+    from methods.mpc.slq_mpc import SlqMpc
     from methods.sync.speed_scaling import SpeedScaling
 
     return [("method=rrt", "method", RrtSampling), ("method=mpc", "method", SlqMpc),

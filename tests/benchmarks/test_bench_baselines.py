@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.omx_kinematics import OmxKinematics
-from methods.base.reference_trajectory import ReferenceTrajectory
-from methods.base.rrt_sampling import RrtSampling
-from methods.base.slq_mpc import SlqMpc
-from methods.base.unicycle import integrate_unicycle
+from methods.base_tracking.rrt_sampling import RrtSampling
 from methods.ik.arm_model import ArmModel
+from methods.mpc.omx_kinematics import OmxKinematics
+from methods.mpc.reference_trajectory import ReferenceTrajectory
+from methods.mpc.slq_mpc import SlqMpc
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 from sims.assets import urdf_path
 
 Q0 = np.array([0.0, 0.08599610, 0.89377138, -0.97976748])  # ee 0.15 m ahead of the base, z = 0.2 m

@@ -17,8 +17,8 @@ import math
 import numpy as np
 import pytest
 
-from hardware.hardware_backend import make_backend
-from methods.backend import BackendContext, RobotLimits
+from hardware.hardware_backend import HardwareBackend
+from methods.backend_protocol import BackendContext, RobotLimits
 from methods.ik.arm_model import ArmModel
 from methods.robot_state import Pose2D, RobotCommand
 from sims.assets import urdf_path
@@ -37,7 +37,7 @@ def context() -> BackendContext:
 def _backend(device: str, realtime: bool):
     sim = {"name": "hardware", "realtime": realtime, "reset_joint_speed_radps": 4.0}
     hardware = {"kind": "emulated", "device": device, "initial_joints_rad": JOINTS.tolist()}
-    backend = make_backend(sim, hardware, context())
+    backend = HardwareBackend.from_config(sim, hardware, context())
     assert backend.reset(POSES, (JOINTS, JOINTS)).failure is None
     return backend
 

@@ -15,11 +15,11 @@ import pytest
 import yaml
 from omegaconf import OmegaConf
 
-from bench.components import robot_limits
-from methods.backend import BackendContext
+from bench.trial_builder import robot_limits
+from methods.backend_protocol import BackendContext
 from methods.robot_state import Pose2D, RobotCommand
 from sims.assets import urdf_path
-from sims.pybullet_backend import make_backend
+from sims.pybullet_backend import PybulletBackend
 
 ROOT = Path(__file__).resolve().parents[2]
 LIMITS = robot_limits(OmegaConf.load(ROOT / "conf" / "robot" / "waffle_pi_omx.yaml"))
@@ -36,7 +36,7 @@ def test_bench_pybullet_control_steps(benchmark, motion):
     ctx = BackendContext(dt_s=DT, seed=0, arm=None, urdf_path=urdf_path(), limits=LIMITS, load_length_m=0.65)
     omega = 0.0 if motion == "straight" else 0.12
     commands = [RobotCommand(0.12 if omega else 0.2, omega, Q0), RobotCommand(0.198 if omega else 0.2, omega, Q0)]
-    with make_backend(cfg, ctx) as b:
+    with PybulletBackend.from_config(cfg, ctx) as b:
         b.reset((Pose2D(0.0, 0.0, math.pi / 2), Pose2D(0.65, 0.0, math.pi / 2)), [Q0, Q0])
 
         def periods():

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from methods.backend import BackendContext, RobotLimits
+from methods.backend_protocol import BackendContext, RobotLimits
 from methods.ik.arm_model import ArmModel
 from methods.robot_state import Pose2D
 from sims.assets import urdf_path

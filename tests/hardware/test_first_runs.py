@@ -7,7 +7,7 @@ import pytest
 
 from hardware.dynamixel_units import joint_rad_to_tick
 from hardware.first_run import confirm_torque_on, require_confirmation_possible
-from hardware.hardware_backend import make_backend
+from hardware.hardware_backend import HardwareBackend
 from methods.errors import ConfigError, HardwareFault
 from methods.robot_state import RobotCommand
 
@@ -17,7 +17,9 @@ REST_OUTSIDE = [0.0, -0.5, 1.5, -0.1]  # joint3 at 1.5 rad, its limit 0.44 pi = 
 
 @pytest.mark.parametrize("device", ["opencr", "dynamixel"])
 def test_a_joint_outside_its_limits_refuses_the_start_in_one_line(context, start_poses, start_joints, device):
-    backend = make_backend(FAST, {"kind": "emulated", "device": device, "initial_joints_rad": REST_OUTSIDE}, context)
+    backend = HardwareBackend.from_config(
+        FAST, {"kind": "emulated", "device": device, "initial_joints_rad": REST_OUTSIDE}, context
+    )
     with backend:
         result = backend.reset(start_poses, start_joints)
     assert result.failure is not None and "\n" not in result.failure
@@ -30,7 +32,7 @@ def test_a_joint_outside_its_limits_refuses_the_start_in_one_line(context, start
 )
 def test_recover_joints_moves_in_slowly_without_a_jump(context, start_poses, start_joints, device, servo, item):
     hardware = {"kind": "emulated", "device": device, "initial_joints_rad": REST_OUTSIDE, "recover_joints": True}
-    backend = make_backend(FAST, hardware, context)
+    backend = HardwareBackend.from_config(FAST, hardware, context)
     with backend:
         result = backend.reset(start_poses, start_joints)
         assert result.failure is None, result.failure
@@ -47,7 +49,7 @@ def test_speed_scale_slows_the_robots_and_keeps_the_trial_the_same(context, star
     ends = {}
     for scale in (1.0, 0.5):
         hardware = {"kind": "emulated", "device": "dynamixel", "speed_scale": scale}
-        backend = make_backend(FAST, hardware, context)
+        backend = HardwareBackend.from_config(FAST, hardware, context)
         with backend:
             backend.reset(start_poses, start_joints)
             t0 = backend.rig.clock.now()
@@ -67,15 +69,15 @@ def test_speed_scale_slows_the_robots_and_keeps_the_trial_the_same(context, star
 
 def test_speed_scale_beyond_the_heartbeat_is_refused(context):
     with pytest.raises(ConfigError) as info:
-        make_backend(FAST, {"kind": "emulated", "device": "opencr", "speed_scale": 0.5}, context)
+        HardwareBackend.from_config(FAST, {"kind": "emulated", "device": "opencr", "speed_scale": 0.5}, context)
     assert info.value.key == "hardware.speed_scale"
     with pytest.raises(ConfigError, match="speed_scale"):
-        make_backend(FAST, {"kind": "emulated", "speed_scale": 0.0}, context)
+        HardwareBackend.from_config(FAST, {"kind": "emulated", "speed_scale": 0.0}, context)
 
 
 def test_dry_run_runs_the_robots_config_on_the_emulators(context, start_poses, start_joints):
     hardware = {"kind": "dynamixel", "dry_run": True, "robots": {"robot1": {"port": "/dev/ttyUSB7"}}}
-    backend = make_backend(FAST, hardware, context)
+    backend = HardwareBackend.from_config(FAST, hardware, context)
     with backend:
         assert backend.config.emulated and backend.config.device == "dynamixel"
         assert backend.reset(start_poses, start_joints).failure is None
@@ -109,7 +111,7 @@ def test_torque_on_needs_a_yes_or_a_terminal():
 )
 def test_a_low_supply_refuses_the_start(context, device, item, low):
     """OpenCR's battery (42, x 0.01 V) and each XM430's Present Input Voltage (144, x 0.1 V) at start-up."""
-    backend = make_backend(FAST, {"kind": "emulated", "device": device}, context)
+    backend = HardwareBackend.from_config(FAST, {"kind": "emulated", "device": device}, context)
     with backend:
         backend.rig = backend._make_rig()
         bus = backend.rig.buses["robot2"]
@@ -124,13 +126,15 @@ def test_a_low_supply_refuses_the_start(context, device, item, low):
 def test_the_joints_profile_follows_the_config_and_the_speed_scale(context, start_poses, start_joints, scale, expect):
     """Profile Acceleration scales by s^2, the velocities by s: the arm's motion slows as the trial does."""
     hardware = {"kind": "emulated", "device": "dynamixel", "speed_scale": scale}
-    backend = make_backend(FAST, hardware, context)
+    backend = HardwareBackend.from_config(FAST, hardware, context)
     with backend:
         assert backend.reset(start_poses, start_joints).failure is None
         servo = backend.rig.buses["robot1"].devices[12].table
         assert (servo.get("profile_acceleration"), servo.get("profile_velocity")) == expect[:2]
     assert backend.rig.logs["robot1"].last(12, "profile_velocity").value == expect[2]  # the final soft stop's hold
-    custom = make_backend(FAST, {"kind": "emulated", "device": "opencr", "joint_profile_acceleration": 0}, context)
+    custom = HardwareBackend.from_config(
+        FAST, {"kind": "emulated", "device": "opencr", "joint_profile_acceleration": 0}, context
+    )
     with custom:
         assert custom.reset(start_poses, start_joints).failure is None
         assert custom.rig.buses["robot1"].devices[200].joints[0].profile_acceleration == 0  # none: a step

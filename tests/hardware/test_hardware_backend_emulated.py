@@ -6,9 +6,9 @@ import os
 import numpy as np
 import pytest
 
-from hardware.hardware_backend import HardwareBackend, make_backend
+from hardware.hardware_backend import HardwareBackend
 from hardware.lifecycle import LifecycleState
-from methods.backend import Backend
+from methods.backend_protocol import Backend
 from methods.errors import BackendError, ConfigError
 from methods.robot_state import Pose2D, RobotCommand
 
@@ -19,7 +19,7 @@ SIM = {"name": "hardware", "realtime": False}
 
 
 def _backend(context, device, **hardware):
-    return make_backend(SIM, {"kind": "emulated", "device": device, **hardware}, context)
+    return HardwareBackend.from_config(SIM, {"kind": "emulated", "device": device, **hardware}, context)
 
 
 def _drive(backend, steps, v=0.15, omega=0.25):
@@ -149,7 +149,7 @@ def test_bad_config_is_one_clear_error(context):
     with pytest.raises(ConfigError, match="faults.drop_reply_rate"):
         _backend(context, "opencr", faults={"drop_reply_rate": 2.0})
     with pytest.raises(ConfigError, match="realtime"):
-        make_backend(
+        HardwareBackend.from_config(
             {"name": "hardware", "realtime": False},
             {
                 "kind": "opencr",
@@ -159,13 +159,15 @@ def test_bad_config_is_one_clear_error(context):
             context,
         )
     with pytest.raises(ConfigError, match="robots.robot1.port"):
-        make_backend({"name": "hardware"}, {"kind": "dynamixel", "robots": {"robot1": {"port": "???"}}}, context)
+        HardwareBackend.from_config(
+            {"name": "hardware"}, {"kind": "dynamixel", "robots": {"robot1": {"port": "???"}}}, context
+        )
     with pytest.raises(ConfigError, match="robots.robot2.prot"):
         _backend(context, "opencr", robots={"robot2": {"prot": "x"}})
 
 
 def test_a_missing_port_fails_the_trial_with_a_reason(context):
-    backend = make_backend(
+    backend = HardwareBackend.from_config(
         {"name": "hardware"},
         {
             "kind": "opencr",

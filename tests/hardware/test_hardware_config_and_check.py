@@ -101,7 +101,7 @@ def test_bad_hardware_config_names_its_key(cfg, key):
 def test_bad_sim_config_names_its_key():
     with pytest.raises(ConfigError) as info:
         TrialTiming.from_config({"name": "hardware", "realtime": "sometimes"})
-    assert info.value.key == "realtime"  # the harness adds the group's prefix (bench/backends.py)
+    assert info.value.key == "realtime"  # the harness adds the group's prefix (bench/sim_registry.py)
     with pytest.raises(ConfigError) as info:
         TrialTiming.from_config({"name": "hardware", "comm_failure_budget": -2})
     assert info.value.key == "comm_failure_budget"

@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 
-from hardware.hardware_backend import make_backend
+from hardware.hardware_backend import HardwareBackend
 from hardware.lifecycle import LifecycleState
 from methods.robot_state import RobotCommand
 
@@ -13,7 +13,9 @@ FAST = {"name": "hardware", "realtime": False}
 
 
 def _run(context, start_poses, start_joints, device, faults, steps=80, sim=None, **hardware):
-    backend = make_backend(sim or FAST, {"kind": "emulated", "device": device, "faults": faults, **hardware}, context)
+    backend = HardwareBackend.from_config(
+        sim or FAST, {"kind": "emulated", "device": device, "faults": faults, **hardware}, context
+    )
     result = backend.reset(start_poses, start_joints)
     backend.worst_fresh_odometry_error_m = 0.0
     k = 0
@@ -207,7 +209,7 @@ def test_ctrl_c_mid_transfer_ends_in_the_same_safe_stop(context, start_poses, st
 
 
 def test_an_exception_in_the_harness_ends_in_a_stop_on_close(context, start_poses, start_joints):
-    backend = make_backend(FAST, {"kind": "emulated", "device": "dynamixel"}, context)
+    backend = HardwareBackend.from_config(FAST, {"kind": "emulated", "device": "dynamixel"}, context)
     with pytest.raises(RuntimeError), backend:
         backend.reset(start_poses, start_joints)
         for _ in range(5):
@@ -228,7 +230,7 @@ def test_missed_deadline_and_command_timeout_in_real_time(context, start_poses, 
         "max_overrun_s": 0.25,
     }
     hardware = {"kind": "emulated", "device": "opencr", "initial_joints_rad": [0.0, -0.5, 0.6, -0.1]}
-    backend = make_backend(sim, hardware, context)
+    backend = HardwareBackend.from_config(sim, hardware, context)
     with backend:
         assert backend.reset(start_poses, start_joints).failure is None
         for _ in range(5):
@@ -296,7 +298,7 @@ def test_the_heap_is_frozen_before_torque_on_and_the_first_counted_exchange(
     monkeypatch.setattr(gc, "freeze", freeze)
     monkeypatch.setattr(HardwareBackend, "activate", activate)
     monkeypatch.setattr(FailureBudget, "record", record)
-    backend = make_backend(FAST, {"kind": "emulated", "device": device, "faults": {}}, context)
+    backend = HardwareBackend.from_config(FAST, {"kind": "emulated", "device": device, "faults": {}}, context)
     with backend:
         assert backend.reset(start_poses, start_joints).failure is None
     assert order.count("freeze") == 1
@@ -321,7 +323,7 @@ def test_a_second_ctrl_c_during_the_exit_safe_stop_still_stops_and_closes(contex
 
 def test_a_ctrl_c_during_a_faults_safe_stop_keeps_the_fault_as_the_reason(context, start_poses, start_joints):
     faults = {"overload": {"robot": "robot1", "device_id": 12, "at_step": 5}}
-    backend = make_backend(FAST, {"kind": "emulated", "device": "dynamixel", "faults": faults}, context)
+    backend = HardwareBackend.from_config(FAST, {"kind": "emulated", "device": "dynamixel", "faults": faults}, context)
     with pytest.raises(KeyboardInterrupt), backend:
         result = backend.reset(start_poses, start_joints)
         assert result.failure is None
@@ -335,7 +337,9 @@ def test_a_ctrl_c_during_a_faults_safe_stop_keeps_the_fault_as_the_reason(contex
 
 def test_canopen_start_up_at_half_the_replies_dropped_stops_the_drives_by_sdo(context, start_poses, start_joints):
     """Before `configure` the RPDO mapping is unknown: the zero-velocity stop goes by SDO (no KeyError)."""
-    backend = make_backend(FAST, {"kind": "emulated", "device": "canopen", "faults": {"drop_reply_rate": 0.5}}, context)
+    backend = HardwareBackend.from_config(
+        FAST, {"kind": "emulated", "device": "canopen", "faults": {"drop_reply_rate": 0.5}}, context
+    )
     with backend:
         result = backend.reset(start_poses, start_joints)
     assert result.failure is not None and result.failure.startswith("start-up:")

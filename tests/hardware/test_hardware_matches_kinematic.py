@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from hardware.hardware_backend import make_backend
+from hardware.hardware_backend import HardwareBackend
 from methods.robot_state import Pose2D, RobotCommand
 from sims.kinematic_backend import KinematicBackend
 
@@ -42,7 +42,7 @@ def _run(backend, steps):
 @pytest.mark.parametrize("device", ["opencr", "dynamixel"])
 def test_rod_length_and_poses_match_the_kinematic_backend(context, device):
     kinematic = _run(KinematicBackend(context), 100)
-    backend = make_backend(
+    backend = HardwareBackend.from_config(
         {"name": "hardware", "realtime": False},
         {"kind": "emulated", "device": device, "initial_joints_rad": Q0.tolist()},
         context,

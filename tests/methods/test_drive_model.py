@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from methods.backend import RobotLimits
+from methods.backend_protocol import RobotLimits
 from methods.drive_model import DriveModel
 from methods.robot_state import Pose2D
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from bench.components import robot_limits
-from methods.backend import Backend, BackendContext
+from bench.trial_builder import robot_limits
+from methods.backend_protocol import Backend, BackendContext
 from methods.ik.arm_model import ArmModel
 from methods.robot_state import Pose2D, RobotCommand
 from sims.assets import urdf_path

@@ -11,14 +11,14 @@ import pytest
 import yaml
 from omegaconf import OmegaConf
 
-from bench.components import robot_limits
-from methods.backend import Backend, BackendContext
+from bench.trial_builder import robot_limits
+from methods.backend_protocol import Backend, BackendContext
 from methods.errors import BackendError, ConfigError
 from methods.ik.arm_model import ArmModel
 from methods.planning.planned_trajectories import Obstacle
 from methods.robot_state import Pose2D, RobotCommand
 from sims.assets import urdf_path
-from sims.pybullet_backend import PybulletBackend, make_backend
+from sims.pybullet_backend import PybulletBackend
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "sim" / "pybullet.yaml"
 LIMITS = robot_limits(OmegaConf.load(Path(__file__).resolve().parents[2] / "conf" / "robot" / "waffle_pi_omx.yaml"))
@@ -46,7 +46,7 @@ def make(seed=0, obstacles=(), run_dir=None, arm=None, **overrides):
         obstacles=tuple(obstacles),
         run_dir=run_dir,
     )
-    return make_backend(cfg, ctx)
+    return PybulletBackend.from_config(cfg, ctx)
 
 
 def run(b, n, v=(0.15, 0.15), omega=(0.1, 0.1)):
@@ -104,7 +104,7 @@ def test_misuse_raises_backend_errors():
         b.step([RobotCommand.stop(Q0), RobotCommand.stop(Q0)])
 
 
-def test_make_backend_rejects_a_bad_rate_ratio_with_one_line():
+def test_from_config_rejects_a_bad_rate_ratio_with_one_line():
     with pytest.raises(ConfigError) as err:
         make(physics_rate_hz=310)
     assert err.value.key == "physics_rate_hz" and "24.8" in str(err.value) and "\n" not in str(err.value)

@@ -10,7 +10,7 @@ import pytest
 import yaml
 from omegaconf import OmegaConf
 
-from bench.components import robot_limits
+from bench.trial_builder import robot_limits
 from methods.errors import ConfigError
 from methods.robot_state import Pose2D
 from sims.pybullet_config import PybulletConfig

@@ -10,11 +10,11 @@ import pytest
 import yaml
 from omegaconf import OmegaConf
 
-from bench.components import robot_limits
-from methods.backend import BackendContext
+from bench.trial_builder import robot_limits
+from methods.backend_protocol import BackendContext
 from methods.robot_state import Pose2D, RobotCommand
 from sims.assets import urdf_path
-from sims.pybullet_backend import make_backend
+from sims.pybullet_backend import PybulletBackend
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "sim" / "pybullet.yaml"
 LIMITS = robot_limits(OmegaConf.load(Path(__file__).resolve().parents[2] / "conf" / "robot" / "waffle_pi_omx.yaml"))
@@ -31,7 +31,7 @@ def backend(**overrides):
     cfg.pop("defaults")  # Hydra's defaults list; composition drops it
     cfg.update(overrides)
     ctx = BackendContext(dt_s=DT, seed=0, arm=None, urdf_path=urdf_path(), limits=LIMITS, load_length_m=L)
-    return make_backend(cfg, ctx)
+    return PybulletBackend.from_config(cfg, ctx)
 
 
 def drive(b, n, cmd1, cmd2, q1=Q0, q2=Q0):

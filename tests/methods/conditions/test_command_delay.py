@@ -31,11 +31,11 @@ def test_a_negative_delay_is_refused():
 
 
 def test_delay_compensation_carries_the_reading_through_the_pending_commands():
-    from methods.base.unicycle import integrate_unicycle
     from methods.conditions import DelayCompensation
     from methods.conditions.delay_compensation import _arc
     from methods.drive_model import DriveModel
     from methods.robot_state import Pose2D, RobotState, StepResult
+    from methods.unicycle import integrate_unicycle
 
     for v, w in ((0.2, 0.0), (0.2, 1.3), (-0.1, -0.7), (0.0, 1.0)):
         ref = integrate_unicycle(Pose2D(0.3, -0.2, 2.9), v, w, 0.08)

@@ -6,20 +6,20 @@ import math
 
 import numpy as np
 
-from methods.backend import RobotLimits
-from methods.base.proportional_navigation import ProportionalNavigation
-from methods.base.slq_mpc import SlqMpc
-from methods.base.unicycle import integrate_unicycle
+from methods.backend_protocol import RobotLimits
+from methods.base_tracking.proportional_navigation import ProportionalNavigation
 from methods.control import LeaderFollowerController, Observation, RobotObservation, WholeBodyMpcController
 from methods.control.trial_controller import home_joints
 from methods.ik.arm_model import ArmModel
 from methods.ik.leader_follower_ik import LeaderFollowerIK
 from methods.ik.reach_disc import reach_disc
 from methods.ik.slsqp_ik import SlsqpIK
+from methods.mpc.slq_mpc import SlqMpc
 from methods.planning.polyline import Polyline
 from methods.robot_state import Pose2D
 from methods.sync.leader_selection import LeaderSelection
 from methods.sync.stop_and_sync import StopAndSync
+from methods.unicycle import integrate_unicycle
 from sims.assets import urdf_path
 
 DT_S = 0.08

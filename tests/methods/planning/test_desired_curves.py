@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.reference_trajectory import ReferenceTrajectory
+from methods.mpc.reference_trajectory import ReferenceTrajectory
 from methods.planning import build_trajectories
 from methods.planning.desired_curves import CurveView, DesiredCurves, DubinsChain, desired_trajectories
 from methods.planning.dubins_path import shortest_dubins

@@ -3,13 +3,13 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.unicycle import integrate_unicycle
 from methods.errors import ConfigError, HarnessError
 from methods.planning.polyline import Polyline
 from methods.robot_state import Pose2D, wrap_angle
 from methods.sync.no_sync import NoSync
 from methods.sync.speed_scaling import SpeedScaling
 from methods.sync.stop_and_sync import StopAndSync
+from methods.unicycle import integrate_unicycle
 
 RHO, V, DT = 0.152, 0.2, 0.08
 

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from methods.base.omx_kinematics import OmxKinematics
 from methods.errors import check_positive
+from methods.mpc.omx_kinematics import OmxKinematics
 from methods.robot_state import ARM_DOF
 
 #: State dimension: base pose (3) and arm joints.

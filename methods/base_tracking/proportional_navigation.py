@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.base.base_controller import BaseVelocity
+from methods.base_tracking.base_controller import BaseVelocity
 from methods.errors import check_positive
 from methods.robot_state import Pose2D, wrap_angle
 

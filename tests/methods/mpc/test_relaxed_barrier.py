@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from methods.base.relaxed_barrier import RelaxedBarrier
 from methods.errors import ConfigError
+from methods.mpc.relaxed_barrier import RelaxedBarrier
 
 
 def test_log_branch_and_quadratic_extension():

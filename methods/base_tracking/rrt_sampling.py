@@ -17,10 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.base.base_controller import BaseVelocity
-from methods.base.unicycle import integrate_unicycle_batch
+from methods.base_tracking.base_controller import BaseVelocity
 from methods.errors import ConfigError, check_choice, check_positive
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle_batch
 
 #: Accepted values of ``objective``.
 OBJECTIVES = ("reach_circle", "nearest")

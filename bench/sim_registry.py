@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from bench.registry import Choice, Registry, under
-from methods.backend import Backend, BackendContext
+from methods.backend_protocol import Backend, BackendContext
 from sims.kinematic_backend import KinematicSettings
 from sims.pybullet_config import PybulletConfig
 

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from methods.base.omx_kinematics import OmxKinematics
 from methods.errors import ConfigError
 from methods.ik.arm_model import ArmModel
+from methods.mpc.omx_kinematics import OmxKinematics
 from sims.assets import urdf_path
 
 

@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from methods.base.mobile_manipulator_model import MobileManipulatorModel
-from methods.base.omx_kinematics import OmxKinematics
-from methods.base.unicycle import integrate_unicycle
 from methods.errors import ConfigError
 from methods.ik.arm_model import ArmModel
+from methods.mpc.mobile_manipulator_model import MobileManipulatorModel
+from methods.mpc.omx_kinematics import OmxKinematics
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 from sims.assets import urdf_path
 
 MODEL = MobileManipulatorModel(OmxKinematics.from_arm_model(ArmModel.from_urdf(urdf_path())), dt_s=0.08)

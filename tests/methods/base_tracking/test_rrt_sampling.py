@@ -3,10 +3,10 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.rrt_sampling import RrtSampling
-from methods.base.unicycle import integrate_unicycle
+from methods.base_tracking.rrt_sampling import RrtSampling
 from methods.errors import ConfigError
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 
 
 def _cost(pose, cmd, target, rho, dt):

@@ -4,8 +4,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from methods.base.unicycle import integrate_unicycle, integrate_unicycle_batch
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle, integrate_unicycle_batch
 
 
 def test_straight_line_moves_along_heading():

@@ -3,10 +3,10 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.proportional_navigation import ProportionalNavigation
-from methods.base.unicycle import integrate_unicycle
+from methods.base_tracking.proportional_navigation import ProportionalNavigation
 from methods.errors import ConfigError
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 
 
 def _home(png: ProportionalNavigation, pose: Pose2D, target: np.ndarray, steps: int = 400) -> tuple[Pose2D, float]:

@@ -30,13 +30,13 @@ from typing import Any
 
 import numpy as np
 
-from methods.backend import RobotLimits
-from methods.base.mobile_manipulator_model import INPUT_DIM, STATE_DIM, MobileManipulatorModel
-from methods.base.mpc_settings import MpcSettings, diagonal
-from methods.base.omx_kinematics import OmxKinematics
-from methods.base.reference_trajectory import ReferenceTrajectory
-from methods.base.relaxed_barrier import RelaxedBarrier
+from methods.backend_protocol import RobotLimits
 from methods.errors import ConfigError, check_positive
+from methods.mpc.mobile_manipulator_model import INPUT_DIM, STATE_DIM, MobileManipulatorModel
+from methods.mpc.mpc_settings import MpcSettings, diagonal
+from methods.mpc.omx_kinematics import OmxKinematics
+from methods.mpc.reference_trajectory import ReferenceTrajectory
+from methods.mpc.relaxed_barrier import RelaxedBarrier
 from methods.robot_state import ARM_DOF, Pose2D, RobotCommand
 
 

@@ -3,12 +3,12 @@ import math
 import numpy as np
 import pytest
 
-from methods.base.omx_kinematics import OmxKinematics
-from methods.base.slq_mpc import SlqMpc
-from methods.base.unicycle import integrate_unicycle
 from methods.errors import ConfigError
 from methods.ik.arm_model import ArmModel
+from methods.mpc.omx_kinematics import OmxKinematics
+from methods.mpc.slq_mpc import SlqMpc
 from methods.robot_state import Pose2D
+from methods.unicycle import integrate_unicycle
 from sims.assets import urdf_path
 
 #: Arm configuration with the end effector 0.15 m ahead of the base centre at z = 0.2 m.
@@ -216,7 +216,7 @@ def test_bad_waypoints(kin):
 
 
 def test_arm_limits_and_synchronised_reference_arguments():
-    from methods.backend import RobotLimits
+    from methods.backend_protocol import RobotLimits
 
     arm = ArmModel.from_urdf(urdf_path())
     limits = RobotLimits(0.2, 1.5, 1.0, 4.0, 0.033, 0.287, arm.lower * 0.5, arm.upper * 0.5, np.full(4, 3.0))
@@ -240,7 +240,7 @@ def test_arm_limits_and_synchronised_reference_arguments():
 
 def test_explicit_speed_limits_take_effect_under_the_robot_limits_and_are_refused_above():
     """``method.v_max_mps=0.01`` bounds the MPC's |v| (the robot's limit used to replace it); above it, an error."""
-    from methods.backend import RobotLimits
+    from methods.backend_protocol import RobotLimits
     from methods.ik.arm_model import ArmModel
     from sims.assets import urdf_path
 

@@ -6,7 +6,7 @@ from typing import Protocol
 
 import numpy as np
 
-from methods.base.reference_trajectory import ReferenceTrajectory
+from methods.mpc.reference_trajectory import ReferenceTrajectory
 from methods.robot_state import Pose2D, RobotCommand
 
 

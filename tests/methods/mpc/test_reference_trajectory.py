@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from methods.base.reference_trajectory import ReferenceTrajectory
 from methods.errors import ConfigError
+from methods.mpc.reference_trajectory import ReferenceTrajectory
 
 W = np.array([[0.0, 0.0, 0.2], [1.0, 0.0, 0.2], [1.0, 2.0, 0.2]])
 

@@ -1,0 +1,11 @@
+"""The whole-body SLQ MPC baseline: base and arm of one robot steered together along r(t).
+
+`SlqMpc` (the solver and its settings `MpcSettings`), its model of the mobile manipulator
+and the arm's closed form (`omx_kinematics`), the reference r(t), the relaxed log barrier.
+"""
+
+from methods.mpc.mpc_settings import MpcSettings
+from methods.mpc.slq_mpc import SlqMpc
+from methods.mpc.whole_body_controller import WholeBodyController
+
+__all__ = ["MpcSettings", "SlqMpc", "WholeBodyController"]
