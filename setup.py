@@ -78,6 +78,18 @@ def include_dirs() -> list[str]:
 class BuildKernel(build_ext):
     """`build_ext` that says what it compiles and for how long, and (``LF_BUILD_KERNEL=auto``) goes on without it."""
 
+    def initialize_options(self) -> None:  # noqa: D102
+        super().initialize_options()
+        self._skipped: list[str] = []  # appended from the compile threads (list.append is atomic)
+
+    def finalize_options(self) -> None:  # noqa: D102
+        super().finalize_options()
+        # The kernels compile side by side, one g++ each, up to the cores there are. setup()'s
+        # options={"build_ext": {"parallel": ...}} did not reach the editable build (measured: the
+        # two compiles ran one after the other), so it is set here, for every kind of build.
+        if not self.parallel:
+            self.parallel = max(1, min(len(self.extensions or ()), os.cpu_count() or 1))
+
     def build_extension(self, ext) -> None:  # noqa: D102
         source, what, fallback = EXTENSIONS[ext.name]
         kernel_build.say(
@@ -96,16 +108,16 @@ class BuildKernel(build_ext):
             if kernel_build.choice() == "1":
                 raise SystemExit(f"{problem}; {kernel_build.VARIABLE}=1 asks for it") from exc
             kernel_build.say(f"{problem}; installing without it: {fallback}")
-            self._skipped = [*getattr(self, "_skipped", []), ext.name]
+            self._skipped.append(ext.name)
             return
         kernel_build.say(f"compiled {ext.name} in {time.perf_counter() - start:.0f} s")
 
     def get_outputs(self) -> list[str]:  # noqa: D102
-        skipped = {self.get_ext_fullpath(name) for name in getattr(self, "_skipped", [])}
+        skipped = {self.get_ext_fullpath(name) for name in self._skipped}
         return [out for out in super().get_outputs() if out not in skipped]
 
     def copy_extensions_to_source(self) -> None:  # noqa: D102
-        skipped = getattr(self, "_skipped", [])
+        skipped = self._skipped
         built = self.extensions
         self.extensions = [ext for ext in built if ext.name not in skipped]
         try:
@@ -167,6 +179,4 @@ def ext_modules() -> list[Extension]:
 setup(
     cmdclass={"build_ext": BuildKernel, "build_py": BuildWithData},
     ext_modules=ext_modules(),
-    # the two kernels compile side by side (one thread each; the compiles are separate g++ processes)
-    options={"build_ext": {"parallel": max(1, min(2, os.cpu_count() or 1))}},
 )
