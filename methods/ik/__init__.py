@@ -1,7 +1,6 @@
 """Arm kinematics and the leader-follower inverse-kinematics solvers."""
 
 from methods.ik.arm_model import ArmModel
-from methods.ik.ik_factory import IK_SOLVERS, make_ik_solver
 from methods.ik.ik_problem import IKProblem
 from methods.ik.ik_result import IKResult, IKStatus
 from methods.ik.ik_solver import IKSolver
@@ -13,7 +12,6 @@ from methods.ik.proxsuite_sqp import ProxsuiteSQP
 from methods.ik.reach_disc import ReachDisc, reach_disc
 
 __all__ = [
-    "IK_SOLVERS",
     "ArmModel",
     "IKProblem",
     "IKResult",
@@ -26,7 +24,6 @@ __all__ = [
     "ProxsuiteSQP",
     "ReachDisc",
     "SlsqpIK",
-    "make_ik_solver",
     "reach_disc",
 ]
 

@@ -1,4 +1,4 @@
-"""make_ik_solver, the ik config files, the package's public names, and IKProblem input checks."""
+"""The ik group's one road (its registry, settings, build_ik_solver), the package's names, IKProblem input checks."""
 
 from pathlib import Path
 
@@ -7,9 +7,11 @@ import pytest
 import yaml
 
 import methods.ik as ik_pkg
+from bench.group_registries import IKS
 from methods.errors import ConfigError, IKError
-from methods.ik import IKProblem, ProxsuiteSQP, SlsqpIK, make_ik_solver
+from methods.ik import IKProblem, ProxsuiteSQP, SlsqpIK
 from methods.ik.arm_model import ArmModel
+from methods.ik.ik_settings import ProxsuiteSettings, SlsqpSettings, build_ik_solver
 from sims.assets import urdf_path
 
 CONF = Path(__file__).resolve().parents[3] / "conf" / "ik"
@@ -29,25 +31,30 @@ def test_public_names_resolve():
 def test_config_files_build_their_solver(arm, stem, cls):
     cfg = yaml.safe_load((CONF / f"{stem}.yaml").read_text())
     assert cfg.pop("defaults") == [f"{stem}_schema", "_self_"]
-    name = cfg.pop("name")
-    assert name == stem
-    solver = make_ik_solver(name, arm, **cfg)
+    assert cfg["name"] == stem
+    solver = IKS.build(stem, IKS.parse(cfg), arm=arm)
     assert isinstance(solver, cls)
     assert solver.tolerances.target_m == cfg["tolerance_m"]
     result = solver.solve_leader(arm.fk(np.array([0.1, 0.2, 0.3, -0.5])), np.array([0.1, 0.2, 0.3, -0.5]), 0.08)
     assert result.feasible
 
 
-def test_unknown_name_and_parameter(arm):
+def _conf(stem, **changes):
+    cfg = yaml.safe_load((CONF / f"{stem}.yaml").read_text())
+    del cfg["defaults"]
+    return cfg | changes
+
+
+def test_unknown_name_and_parameter():
     with pytest.raises(ConfigError) as err:
-        make_ik_solver("ipopt", arm)
-    assert err.value.key == "name"
+        IKS.parse({"name": "ipopt"})
+    assert err.value.key == "ik.name"
     with pytest.raises(ConfigError) as err:
-        make_ik_solver("proxsuite", arm, tolerance=1e-3)
-    assert err.value.key == "tolerance"
+        IKS.parse(_conf("proxsuite", tolerance=1e-3))
+    assert err.value.key == "ik.tolerance"
     with pytest.raises(ConfigError) as err:
-        make_ik_solver("slsqp", arm, damping=1e-3)
-    assert err.value.key == "damping"
+        IKS.parse(_conf("slsqp", damping=1e-3))
+    assert err.value.key == "ik.damping"
 
 
 @pytest.mark.parametrize(
@@ -62,10 +69,18 @@ def test_unknown_name_and_parameter(arm):
         ("slsqp", {"pitch_tolerance_rad": float("nan")}, "pitch_tolerance_rad"),
     ],
 )
-def test_bad_values_name_their_key(arm, name, params, key):
+def test_bad_values_name_their_key(name, params, key):
+    settings = {"proxsuite": ProxsuiteSettings, "slsqp": SlsqpSettings}[name]
+    values = {k: v for k, v in _conf(name, **params).items() if k != "name"}
     with pytest.raises(ConfigError) as err:
-        make_ik_solver(name, arm, **params)
+        settings(**values)
     assert err.value.key == key
+
+
+def test_settings_build_their_solver_without_the_registry(arm):
+    values = {k: v for k, v in _conf("slsqp").items() if k != "name"}
+    solver = build_ik_solver(SlsqpSettings(**values), arm)
+    assert isinstance(solver, SlsqpIK) and solver.tolerances.target_m == values["tolerance_m"]
 
 
 def test_problem_bounds_intersect_limits_and_rate_box(arm):
