@@ -30,6 +30,7 @@ SCHEMA_NAMES = {
     "kinematic_schema": ("sim", "kinematic"),
     "pybullet_schema": ("sim", "pybullet"),
     "hardware_schema": ("sim", "hardware"),
+    "planner_schema": ("planner", "prm"),
 }
 
 
@@ -62,14 +63,13 @@ def register_schemas() -> None:
     """Store every schema under the names the YAML defaults lists refer to."""
     from bench.group_registries import REGISTRIES
     from methods.conditions import ConditionSettings
-    from methods.planning.config_schema import PlannerSchema, ScenarioSchema
+    from methods.planning.config_schema import ScenarioSchema
 
     cs = ConfigStore.instance()
     cs.store(name="trial_schema", node=_trial_schema())
     cs.store(group="conditions", name="conditions_schema", node=schema_of(ConditionSettings, with_name=False))
     cs.store(group="robot", name="robot_schema", node=RobotSchema)
     cs.store(group="scenario", name="scenario_schema", node=ScenarioSchema)
-    cs.store(group="planner", name="planner_schema", node=PlannerSchema)
     for schema_name, (group, choice) in SCHEMA_NAMES.items():
         settings = REGISTRIES[group].choices[choice].settings
         cs.store(group=group, name=schema_name, node=schema_of(settings, f"{choice.title()}Schema"))

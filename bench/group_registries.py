@@ -1,4 +1,4 @@
-"""The ``method``, ``sync`` and ``ik`` groups' registries (the ``sim`` group's is `bench.sim_registry`).
+"""The ``method``, ``sync``, ``ik`` and ``planner`` groups' registries (``sim``'s is `bench.sim_registry`).
 
 Each choice is a frozen settings dataclass (the group's schema, its own checks) and a build
 function; `bench.trial_builder.parse_config` reads the config through them.
@@ -17,6 +17,7 @@ from methods.base_tracking.rrt_sampling import RrtSettings
 from methods.errors import ConfigError
 from methods.ik.ik_settings import ProxsuiteSettings, SlsqpSettings, build_ik_solver, check_proxsuite_kernel
 from methods.mpc.mpc_settings import MpcSettings
+from methods.planning.planner_settings import PLANNER_NAMES, PlannerSettings
 from methods.sync.speed_scaling import SpeedScalingSettings
 
 
@@ -96,5 +97,8 @@ IKS = Registry(
         "slsqp": Choice(SlsqpSettings, lambda s, *, arm, **_: build_ik_solver(s, arm)),
     },
 )
+#: ``planner``: how a scenario's planning problem is solved (its settings carry the choice's name;
+#: planning consumes the settings themselves, `methods.planning.build_trajectories`).
+PLANNERS = Registry("planner", {name: Choice(PlannerSettings, lambda s, **_: s) for name in PLANNER_NAMES})
 #: Every registry, by group.
-REGISTRIES = {r.group: r for r in (METHODS, SYNCS, IKS, SIMS)}
+REGISTRIES = {r.group: r for r in (METHODS, SYNCS, IKS, PLANNERS, SIMS)}

@@ -33,13 +33,13 @@ from pathlib import Path
 
 import numpy as np
 from hydra import compose, initialize_config_dir
-from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
+from bench.config_schema import register_schemas
+from bench.group_registries import PLANNERS as PLANNER_REGISTRY
 from bench.project_files import CONF_DIR
 from methods.errors import ConfigError, PlanningError
 from methods.planning import build_trajectories
-from methods.planning.config_schema import PlannerSchema, ScenarioSchema
 
 PLANNERS = ("prm", "ompl_prm", "prmstar", "rrtconnect")
 
@@ -80,9 +80,7 @@ def load_group(group: str, name: str, config_dirs: Sequence[Path] = ()) -> dict:
         name: The config's name in the group.
         config_dirs: Users' config folders, searched after the project's ``conf/`` (Hydra's search path).
     """
-    cs = ConfigStore.instance()
-    cs.store(group="scenario", name="scenario_schema", node=ScenarioSchema)
-    cs.store(group="planner", name="planner_schema", node=PlannerSchema)
+    register_schemas()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
         cfg = compose(overrides=[*_search_path(config_dirs), f"+{group}={name}"])
     return OmegaConf.to_container(cfg[group], resolve=True)
@@ -98,12 +96,21 @@ def planning_worlds(config_dirs: Sequence[Path] = ()) -> list[str]:
     return names
 
 
+def planner_settings(name: str = "prm", config_dirs: Sequence[Path] = (), **changes: object):
+    """The checked settings (`methods.planning.PlannerSettings`) of ``conf/planner/<name>.yaml`` with ``changes``.
+
+    Raises:
+        ConfigError: A changed key is unknown or out of range (named ``planner.<key>``).
+    """
+    return PLANNER_REGISTRY.parse(load_group("planner", name, config_dirs) | changes)
+
+
 def run(
     world: str, planner: str, seeds: Sequence[int], overrides: dict | None = None, config_dirs: Sequence[Path] = ()
 ) -> Runs:
     """Plan ``world`` with ``planner`` once per seed."""
     scenario = load_group("scenario", world, config_dirs)
-    settings = load_group("planner", planner, config_dirs) | (overrides or {})
+    settings = planner_settings(planner, config_dirs, **(overrides or {}))
     runs = Runs(world, planner)
     for seed in seeds:
         runs.attempts += 1

@@ -134,7 +134,8 @@ def schema_of(cls: type, name: str | None = None, *, with_name: bool = True) -> 
     A field without a default is required (``MISSING``): its value comes from the YAML.
     """
     hints = typing.get_type_hints(cls)
-    specs: list[tuple[str, Any, Any]] = [("name", str, field(default=MISSING))] if with_name else []
+    own_name = "name" in {f.name for f in dataclasses.fields(cls)}  # a choice's settings that carry it
+    specs: list[tuple[str, Any, Any]] = [("name", str, field(default=MISSING))] if with_name and not own_name else []
     for f in dataclasses.fields(cls):
         if f.default is not dataclasses.MISSING:
             default = field(default=f.default)

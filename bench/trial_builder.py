@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from bench.conditioned_backend import conditions_from_config, make_conditioned_backend
-from bench.group_registries import BASE_METHODS, IKS, METHODS, SYNCS
+from bench.group_registries import BASE_METHODS, IKS, METHODS, PLANNERS, SYNCS
 from bench.registry import settings_from_mapping, under
 from bench.sim_registry import SIMS, parse_hardware
 from bench.trial_settings import RobotSettings, TrialSettings
@@ -32,7 +32,7 @@ class TrialConfig:
         trial: The primary config's own keys.
         limits: The ``robot`` group as the limits every part enforces.
         scenario: The ``scenario`` group (read by planning, which checks it).
-        planner: The ``planner`` group (read by planning, which checks it).
+        planner: The ``planner`` group's settings (`methods.planning.PlannerSettings`).
         load_length_m: The rod's length between the attachment points in [m].
         height_m: Height of the end-effector trajectories in [m].
         method: ``method.name`` and its settings.
@@ -46,7 +46,7 @@ class TrialConfig:
     trial: TrialSettings
     limits: RobotLimits
     scenario: Mapping[str, Any]
-    planner: Mapping[str, Any]
+    planner: Any
     load_length_m: float
     height_m: float
     method: tuple[str, Any]
@@ -94,11 +94,12 @@ def parse_config(cfg: Mapping[str, Any]) -> TrialConfig:
     if method_name in BASE_METHODS:
         sync = (cfg["sync"]["name"], SYNCS.parse(cfg["sync"], **given))
     ik = (cfg["ik"]["name"], IKS.parse(cfg["ik"], **given))
+    planner = PLANNERS.parse(cfg["planner"])
     sim = (cfg["sim"]["name"], SIMS.parse(cfg["sim"], **given))
     hardware = parse_hardware(cfg.get("hardware"), trial.dt_s) if sim[0] == "hardware" else None
     conditions = conditions_from_config(cfg)
     config = TrialConfig(
-        trial=trial, limits=limits, scenario=scenario, planner=dict(cfg["planner"]), load_length_m=load_length_m,
+        trial=trial, limits=limits, scenario=scenario, planner=planner, load_length_m=load_length_m,
         height_m=height_m, method=method, sync=sync, ik=ik, sim=sim, hardware=hardware, conditions=conditions,
     )
     _check_reach(config)
@@ -258,7 +259,7 @@ def _follow_exact_curves(controllers: Any, curves: Any) -> None:
             controller.reference = controller.reference.following(curve.points, curve.curves.waypoint_s)
 
 
-def _check_planning(scenario: Mapping[str, Any], planner: Mapping[str, Any]) -> None:
+def _check_planning(scenario: Mapping[str, Any], planner: Any) -> None:
     """Every input error planning would raise (a start in collision too), without planning."""
     from methods.planning import check_planning_inputs
 

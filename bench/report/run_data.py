@@ -109,15 +109,15 @@ def load_config(run_dir: Path) -> dict[str, Any] | None:
 
 def world_from_config(config: dict[str, Any]) -> dict[str, Any] | None:
     """Plan the run's world again from its scenario, planner and seed; ``None`` if that is not possible."""
+    from bench.group_registries import PLANNERS
     from methods.errors import HarnessError
     from methods.planning import build_trajectories
 
     scenario, planner = config.get("scenario"), config.get("planner")
-    if not isinstance(scenario, dict):
+    if not isinstance(scenario, dict) or not isinstance(planner, dict):
         return None
     try:
-        planned = build_trajectories(scenario, planner if isinstance(planner, dict) else None,
-                                     int(config.get("seed", 0)))
+        planned = build_trajectories(scenario, PLANNERS.parse(planner), int(config.get("seed", 0)))
     except (HarnessError, KeyError, TypeError, ValueError):
         return None
     robots = ("robot1", "robot2")

@@ -1,6 +1,7 @@
-# Use the scenario's given path (segments or waypoint lists); no planning.
+# Use the scenario's given path (segments or waypoint lists); no planning. The footprint keys
+# (from prm.yaml) still serve the re-check of a given path against the scenario's obstacles.
 defaults:
-  - planner_schema
+  - prm
   - _self_
 
 name: none

@@ -14,7 +14,7 @@ from methods.planning.dubins_path import DubinsPath
 from methods.planning.formation import Formation
 from methods.planning.formation_footprint import FormationFootprint
 from methods.planning.planned_trajectories import PlannedTrajectories
-from methods.planning.planner_settings import PLANNERS, PlannerSettings
+from methods.planning.planner_settings import PLANNER_NAMES, PlannerSettings
 from methods.planning.planning_problem import PlanningProblem
 from methods.planning.scenario import Scenario
 from methods.planning.segment_path import SegmentPath
@@ -26,7 +26,7 @@ from methods.robot_state import Pose2D, wrap_angle
 RECHECK_SPACING_M = 0.05
 
 
-def build_trajectories(scenario: Mapping, planner: Mapping | None, seed: int) -> PlannedTrajectories:
+def build_trajectories(scenario: Mapping, planner: PlannerSettings, seed: int) -> PlannedTrajectories:
     """Turn a scenario into both robots' desired end-effector trajectories.
 
     A scenario with segments or waypoint lists is used as given (with every planner); one with a
@@ -34,7 +34,7 @@ def build_trajectories(scenario: Mapping, planner: Mapping | None, seed: int) ->
 
     Args:
         scenario: The ``scenario`` config group as a plain mapping.
-        planner: The ``planner`` config group as a plain mapping (``None``: defaults).
+        planner: The ``planner`` group's checked settings (its registry parses them from the config).
         seed: The trial's seed; it seeds OMPL's random number generator.
 
     Returns:
@@ -49,12 +49,12 @@ def build_trajectories(scenario: Mapping, planner: Mapping | None, seed: int) ->
 
     Raises:
         ScenarioError: The scenario is malformed (key and problem named).
-        ConfigError: A planner setting is bad, or the planner cannot serve this scenario.
+        ConfigError: The planner cannot serve this scenario (``planner.name``).
         PlanningError: The world is valid but the planner found no acceptable path.
     """
     t0 = time.perf_counter()
     parsed = Scenario.from_mapping(scenario)
-    settings = PlannerSettings.from_mapping(planner)
+    settings = planner
     source = parsed.source
     metrics: dict[str, float | int] = {"roadmap_vertices": 0}
     if isinstance(source, PlanningProblem):
@@ -82,7 +82,7 @@ def build_trajectories(scenario: Mapping, planner: Mapping | None, seed: int) ->
     return PlannedTrajectories(waypoints, start_poses, parsed.obstacles, parsed.bounds, metrics, curves)
 
 
-def check_planning_inputs(scenario: Mapping, planner: Mapping | None) -> None:
+def check_planning_inputs(scenario: Mapping, planner: PlannerSettings) -> None:
     """Raise every input error `build_trajectories` would raise, without planning (milliseconds).
 
     For a command line to refuse a malformed scenario before any trial runs: the same
@@ -90,11 +90,10 @@ def check_planning_inputs(scenario: Mapping, planner: Mapping | None) -> None:
     and a given path through an obstacle.
     """
     parsed = Scenario.from_mapping(scenario)
-    settings = PlannerSettings.from_mapping(planner)
     if isinstance(parsed.source, PlanningProblem):
-        _problem_footprint(parsed, parsed.source, settings)
+        _problem_footprint(parsed, parsed.source, planner)
     else:
-        _given(parsed, settings)
+        _given(parsed, planner)
 
 
 #: The exact load-centre geometry of a path source and the arc lengths [m] of its waypoints (None: no geometry
@@ -141,7 +140,7 @@ def _problem_footprint(scenario: Scenario, problem: PlanningProblem, settings: P
         raise ConfigError(
             "planner.name",
             f"'none' uses a given path, but scenario {scenario.name!r} is a planning problem; "
-            f"pick one of {', '.join(p for p in PLANNERS if p != 'none')}",
+            f"pick one of {', '.join(p for p in PLANNER_NAMES if p != 'none')}",
         )
     if scenario.formation.kind != "side_by_side":
         raise ScenarioError(

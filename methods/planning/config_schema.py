@@ -1,4 +1,6 @@
-"""Dataclass schemas of the ``scenario`` and ``planner`` config groups, for Hydra's ConfigStore.
+"""The ``scenario`` config group's dataclass schema, for Hydra's ConfigStore.
+
+(The ``planner`` group's schema is derived from `PlannerSettings` by its registry, ``bench.group_registries``.)
 
 Fields are plain types so OmegaConf can type-check a yaml file at composition; geometry
 (polygons, segment kinds, the one-path-source rule) is checked afterwards by `Scenario.from_mapping`.
@@ -14,8 +16,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from omegaconf import MISSING
-
-from methods.planning.planner_settings import PlannerSettings
 
 
 @dataclass
@@ -82,33 +82,3 @@ class ScenarioSchema:
     path: PathSchema | None = None
     waypoints: WaypointsSchema | None = None
     problem: ProblemSchema | None = None
-
-
-_PLANNER_DEFAULTS = PlannerSettings()
-
-
-@dataclass
-class PlannerSchema:
-    """The ``planner`` group; defaults and meanings as in `PlannerSettings`."""
-
-    name: str = _PLANNER_DEFAULTS.name
-    time_limit_s: float = _PLANNER_DEFAULTS.time_limit_s
-    neighbours: int = _PLANNER_DEFAULTS.neighbours
-    max_roadmap_vertices: int = _PLANNER_DEFAULTS.max_roadmap_vertices
-    batch_positions: int = _PLANNER_DEFAULTS.batch_positions
-    heading_count: int = _PLANNER_DEFAULTS.heading_count
-    connect_positions: int = _PLANNER_DEFAULTS.connect_positions
-    passage_fraction: float = _PLANNER_DEFAULTS.passage_fraction
-    passage_spread_m: float = _PLANNER_DEFAULTS.passage_spread_m
-    clearance_m: float = _PLANNER_DEFAULTS.clearance_m
-    footprint: str = _PLANNER_DEFAULTS.footprint
-    robot_radius_m: float = _PLANNER_DEFAULTS.robot_radius_m
-    robot_length_m: float = _PLANNER_DEFAULTS.robot_length_m
-    robot_width_m: float = _PLANNER_DEFAULTS.robot_width_m
-    footprint_offset_m: float = _PLANNER_DEFAULTS.footprint_offset_m
-    motion_check_step_m: float = _PLANNER_DEFAULTS.motion_check_step_m
-    wall_aligned_fraction: float = _PLANNER_DEFAULTS.wall_aligned_fraction
-    improve_fraction: float = _PLANNER_DEFAULTS.improve_fraction
-    simplify: bool = _PLANNER_DEFAULTS.simplify
-    taut_spacing_m: float = _PLANNER_DEFAULTS.taut_spacing_m
-    min_turn_radius_m: float = _PLANNER_DEFAULTS.min_turn_radius_m

@@ -1,16 +1,15 @@
-"""The ``planner`` config group, checked: which OMPL planner, its budget, the footprint, the smoothing."""
+"""The ``planner`` group's settings: which planner, its budget, the footprint, the smoothing (checked)."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
 from methods.errors import ConfigError, check_choice, check_in_range, check_non_negative, check_positive
 
 #: Planner names: ``prm`` is the project's lazy PRM of forward Dubins motions (`DubinsPRM`), the
 #: others are OMPL's (OMPL 2.0's Python bindings have no LazyPRM, SPARS or AIT*).
-PLANNERS = ("none", "prm", "ompl_prm", "prmstar", "rrtconnect", "bitstar", "fmt")
+PLANNER_NAMES = ("none", "prm", "ompl_prm", "prmstar", "rrtconnect", "bitstar", "fmt")
 
 #: Robot footprint shapes for the validity checker.
 FOOTPRINTS = ("disc", "box")
@@ -20,11 +19,13 @@ FOOTPRINTS = ("disc", "box")
 class PlannerSettings:
     """How a planning problem is solved and post-processed.
 
-    A scenario with a given path (segments or waypoint lists) is used as is with every
-    planner; the planner only runs on a scenario with a ``problem``.
+    Values live in ``conf/planner/``: ``prm.yaml`` sets every key, the other choices change what
+    differs. A scenario with a given path (segments or waypoint lists) is used as is with every
+    planner; the planner only runs on a scenario with a ``problem``. Keys in errors are
+    unprefixed (``neighbours``); the ``planner`` registry adds the group's prefix.
 
     Attributes:
-        name: One of `PLANNERS`; ``none`` uses the scenario's given path.
+        name: One of `PLANNER_NAMES`; ``none`` uses the scenario's given path.
         time_limit_s: ``prm``: a safety net only (the search is bounded by ``max_roadmap_vertices``;
             hitting the time limit is a failure that says so, never a different plan). OMPL's PRM and
             PRM*: the wall-clock budget of the search for a first solution in [s] (the improvement
@@ -62,33 +63,39 @@ class PlannerSettings:
             load centre then turns no tighter than this plus half the load length.
     """
 
-    name: str = "prm"
-    time_limit_s: float = 10.0
-    neighbours: int = 30
-    max_roadmap_vertices: int = 3000
-    batch_positions: int = 60
-    heading_count: int = 8
-    connect_positions: int = 20
-    passage_fraction: float = 0.3
-    passage_spread_m: float = 0.3
-    clearance_m: float = 0.05
-    footprint: str = "disc"
-    robot_radius_m: float = 0.22
-    robot_length_m: float = 0.281
-    robot_width_m: float = 0.306
-    footprint_offset_m: float = 0.0
-    motion_check_step_m: float = 0.06
-    wall_aligned_fraction: float = 0.5
-    improve_fraction: float = 1.0
-    simplify: bool = True
-    taut_spacing_m: float = 0.4
-    min_turn_radius_m: float = 0.3
+    name: str
+    time_limit_s: float
+    neighbours: int
+    max_roadmap_vertices: int
+    batch_positions: int
+    heading_count: int
+    connect_positions: int
+    passage_fraction: float
+    passage_spread_m: float
+    clearance_m: float
+    footprint: str
+    robot_radius_m: float
+    robot_length_m: float
+    robot_width_m: float
+    footprint_offset_m: float
+    motion_check_step_m: float
+    wall_aligned_fraction: float
+    improve_fraction: float
+    simplify: bool
+    taut_spacing_m: float
+    min_turn_radius_m: float
 
     def __post_init__(self) -> None:
-        check_choice("planner.name", self.name, PLANNERS)
-        check_positive("planner.time_limit_s", self.time_limit_s)
+        check_choice("name", self.name, PLANNER_NAMES)
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "float" and isinstance(value, int) and not isinstance(value, bool):
+                object.__setattr__(self, f.name, float(value))
+            elif f.type == "float" and not isinstance(value, float):
+                raise ConfigError(f.name, f"must be a number, got {value!r}")
+        check_positive("time_limit_s", self.time_limit_s)
         if isinstance(self.neighbours, bool) or not isinstance(self.neighbours, int) or self.neighbours < 1:
-            raise ConfigError("planner.neighbours", f"must be an integer >= 1, got {self.neighbours!r}")
+            raise ConfigError("neighbours", f"must be an integer >= 1, got {self.neighbours!r}")
         for key, low, high in (
             ("max_roadmap_vertices", 2, 1_000_000),
             ("batch_positions", 1, 100_000),
@@ -97,59 +104,22 @@ class PlannerSettings:
         ):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-                raise ConfigError(f"planner.{key}", f"must be an integer in [{low}, {high}], got {value!r}")
-        check_non_negative("planner.clearance_m", self.clearance_m)
-        check_choice("planner.footprint", self.footprint, FOOTPRINTS)
-        check_positive("planner.robot_radius_m", self.robot_radius_m)
-        check_positive("planner.robot_length_m", self.robot_length_m)
-        check_positive("planner.robot_width_m", self.robot_width_m)
+                raise ConfigError(key, f"must be an integer in [{low}, {high}], got {value!r}")
+        check_non_negative("clearance_m", self.clearance_m)
+        check_choice("footprint", self.footprint, FOOTPRINTS)
+        check_positive("robot_radius_m", self.robot_radius_m)
+        check_positive("robot_length_m", self.robot_length_m)
+        check_positive("robot_width_m", self.robot_width_m)
         if not math.isfinite(self.footprint_offset_m):
-            raise ConfigError("planner.footprint_offset_m", "must be a finite number")
-        check_positive("planner.motion_check_step_m", self.motion_check_step_m)
-        check_in_range("planner.wall_aligned_fraction", self.wall_aligned_fraction, 0.0, 1.0)
-        check_in_range("planner.passage_fraction", self.passage_fraction, 0.0, 1.0)
-        check_non_negative("planner.passage_spread_m", self.passage_spread_m)
-        check_non_negative("planner.improve_fraction", self.improve_fraction)
+            raise ConfigError("footprint_offset_m", "must be a finite number")
+        check_positive("motion_check_step_m", self.motion_check_step_m)
+        check_in_range("wall_aligned_fraction", self.wall_aligned_fraction, 0.0, 1.0)
+        check_in_range("passage_fraction", self.passage_fraction, 0.0, 1.0)
+        check_non_negative("passage_spread_m", self.passage_spread_m)
+        check_non_negative("improve_fraction", self.improve_fraction)
         if not isinstance(self.simplify, bool):
-            raise ConfigError("planner.simplify", f"must be true or false, got {self.simplify!r}")
-        check_positive("planner.min_turn_radius_m", self.min_turn_radius_m)
-        check_in_range("planner.taut_spacing_m", self.taut_spacing_m, 0.0, 100.0)
+            raise ConfigError("simplify", f"must be true or false, got {self.simplify!r}")
+        check_positive("min_turn_radius_m", self.min_turn_radius_m)
+        check_in_range("taut_spacing_m", self.taut_spacing_m, 0.0, 100.0)
         if 0.0 < self.taut_spacing_m < 0.05:
-            raise ConfigError("planner.taut_spacing_m", f"must be 0 (off) or >= 0.05 m, got {self.taut_spacing_m!r}")
-
-    @staticmethod
-    def from_mapping(data: Mapping | None) -> PlannerSettings:
-        """Check a ``planner`` mapping; absent keys take the defaults above.
-
-        Raises:
-            ConfigError: Naming ``planner.<key>`` for an unknown key or a bad value.
-        """
-        if data is None:
-            return PlannerSettings()
-        if not isinstance(data, Mapping):
-            raise ConfigError("planner", "must be a mapping")
-        known = {f.name for f in fields(PlannerSettings)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ConfigError(f"planner.{unknown[0]}", f"unknown key; allowed: {', '.join(sorted(known))}")
-        values = dict(data)
-        for key in (
-            "time_limit_s",
-            "clearance_m",
-            "robot_radius_m",
-            "robot_length_m",
-            "robot_width_m",
-            "footprint_offset_m",
-            "motion_check_step_m",
-            "min_turn_radius_m",
-            "wall_aligned_fraction",
-            "passage_fraction",
-            "passage_spread_m",
-            "improve_fraction",
-            "taut_spacing_m",
-        ):
-            if key in values and isinstance(values[key], int) and not isinstance(values[key], bool):
-                values[key] = float(values[key])
-            if key in values and not isinstance(values[key], float):
-                raise ConfigError(f"planner.{key}", f"must be a number, got {values[key]!r}")
-        return PlannerSettings(**values)
+            raise ConfigError("taut_spacing_m", f"must be 0 (off) or >= 0.05 m, got {self.taut_spacing_m!r}")

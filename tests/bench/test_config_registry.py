@@ -26,8 +26,13 @@ def _is_planning_problem(scenario: str) -> bool:
 
 
 def _yaml_values(path) -> dict:
+    """The keys a choice's YAML sets, with those of the choices it extends (``defaults: [prm, _self_]``)."""
     raw = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
-    return {k: v for k, v in raw.items() if k not in ("defaults", "name", "hydra")}
+    values: dict = {}
+    for parent in raw.get("defaults", []):
+        if isinstance(parent, str) and parent != "_self_" and not parent.endswith("_schema"):
+            values |= _yaml_values(path.parent / f"{parent}.yaml")
+    return values | {k: v for k, v in raw.items() if k not in ("defaults", "name", "hydra")}
 
 
 def _settings_files():
@@ -42,7 +47,7 @@ def _settings_files():
 def test_each_value_is_written_once_in_the_choice_yaml(settings, path):
     """A required key is set by its YAML; a key with a schema default (None) is set there only to change it."""
     values = _yaml_values(path)
-    fields = {f.name: f for f in dataclasses.fields(settings)}
+    fields = {f.name: f for f in dataclasses.fields(settings) if f.name != "name"}  # name: the file's own
     assert set(values) <= set(fields), f"{path.name} sets keys its settings do not have"
     for name, f in fields.items():
         if f.default is dataclasses.MISSING:
@@ -100,7 +105,8 @@ def test_every_choice_of_every_group_composes_and_parses(override):
         return
     config = parse_config(cfg)
     if group in REGISTRIES:
-        name, settings = getattr(config, group)
+        parsed = getattr(config, group)  # (name, settings), or settings that carry their name (planner)
+        name, settings = parsed if isinstance(parsed, tuple) else (parsed.name, parsed)
         assert name == choice and isinstance(settings, REGISTRIES[group].choices[choice].settings)
 
 

@@ -12,31 +12,18 @@ Run ``pytest tests/benchmarks/test_bench_planning.py --benchmark-only -s`` to se
 import copy
 import itertools
 import statistics
-from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.config_store import ConfigStore
-from omegaconf import OmegaConf
 
+from bench.plan_benchmark import load_group, planner_settings
 from methods.errors import PlanningError
 from methods.planning import build_trajectories
-from methods.planning.config_schema import PlannerSchema, ScenarioSchema
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
 WORLDS = ("corridor_bend", "warehouse_aisles", "doorway", "pillar_grid", "l_bend", "slalom", "dead_end")
 
 
-def _group(group, name):
-    cs = ConfigStore.instance()
-    cs.store(group="scenario", name="scenario_schema", node=ScenarioSchema)
-    cs.store(group="planner", name="planner_schema", node=PlannerSchema)
-    with initialize_config_dir(config_dir=str(CONF), version_base=None):
-        return OmegaConf.to_container(compose(overrides=[f"+{group}={name}"])[group], resolve=True)
-
-
 def _bench(benchmark, world, planner_name, seeds):
-    scenario, planner = _group("scenario", world), _group("planner", planner_name)
+    scenario, planner = load_group("scenario", world), planner_settings(planner_name)
     seed_iter = itertools.count()
     found = []
 
@@ -74,12 +61,11 @@ def _recorded_motions(world, count, seed=0):
     """Motions of the kind the search checks: from valid poses, to poses 0.3-2 m away, any headings."""
     import numpy as np
 
-    from methods.planning import PlannerSettings
     from methods.planning.formation_footprint import FormationFootprint
     from methods.planning.scenario import Scenario
 
-    sc = Scenario.from_mapping(_group("scenario", world))
-    fp = FormationFootprint(sc.formation, PlannerSettings(), sc.obstacles, sc.bounds, sc.height_m)
+    sc = Scenario.from_mapping(load_group("scenario", world))
+    fp = FormationFootprint(sc.formation, planner_settings(), sc.obstacles, sc.bounds, sc.height_m)
     rng = np.random.default_rng(seed)
     xmin, ymin, xmax, ymax = sc.bounds
     a = np.column_stack([rng.uniform(xmin, xmax, 8 * count), rng.uniform(ymin, ymax, 8 * count)])

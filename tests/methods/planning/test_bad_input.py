@@ -1,9 +1,12 @@
 """Each bad input of issue 3 gets one error naming the scenario key (malformed) or a failed plan (no solution)."""
 
 import copy
+import dataclasses
 
 import pytest
 
+from bench.group_registries import PLANNERS
+from bench.plan_benchmark import planner_settings
 from methods.errors import ConfigError, PlanningError, ScenarioError
 from methods.planning import Scenario, build_trajectories
 
@@ -20,7 +23,7 @@ def prm(conf_group):
 
 def _raises(exc, scenario, planner=None, seed=0):
     with pytest.raises(exc) as err:
-        build_trajectories(scenario, planner, seed)
+        build_trajectories(scenario, planner or planner_settings(), seed)
     return err.value
 
 
@@ -40,7 +43,7 @@ def test_hitting_the_safety_time_limit_is_a_failure_that_says_so(doorway, prm):
     doorway["obstacles"].append(
         {"name": "door_shut", "polygon": [[2.9, 1.8], [3.1, 1.8], [3.1, 3.2], [2.9, 3.2]], "height_m": 2.5}
     )
-    prm["time_limit_s"] = 1e-4  # checked after the first round of the roadmap: surely hit
+    prm = dataclasses.replace(prm, time_limit_s=1e-4)  # checked after the first round of the roadmap: surely hit
     err = _raises(PlanningError, doorway, prm)
     assert "safety time limit time_limit_s = 0.0001 s was hit" in str(err)
 
@@ -49,7 +52,7 @@ def test_ompl_prm_without_a_path_within_its_time_limit(doorway, prm):
     doorway["obstacles"].append(
         {"name": "door_shut", "polygon": [[2.9, 1.8], [3.1, 1.8], [3.1, 3.2], [2.9, 3.2]], "height_m": 2.5}
     )
-    prm.update(name="ompl_prm", time_limit_s=0.2)
+    prm = dataclasses.replace(prm, name="ompl_prm", time_limit_s=0.2)
     err = _raises(PlanningError, doorway, prm)
     assert "no path" in str(err)
 
@@ -58,7 +61,7 @@ def test_goal_that_no_path_reaches(doorway, prm):
     doorway["obstacles"].append(
         {"name": "door_shut", "polygon": [[2.9, 1.8], [3.1, 1.8], [3.1, 3.2], [2.9, 3.2]], "height_m": 2.5}
     )
-    prm.update(max_roadmap_vertices=150, time_limit_s=60.0)
+    prm = dataclasses.replace(prm, max_roadmap_vertices=150, time_limit_s=60.0)
     err = _raises(PlanningError, doorway, prm)
     assert "no path" in str(err) and "max_roadmap_vertices = 150" in str(err)
     assert "load_length_m" not in str(err)  # nothing gets through: not the rod's fault
@@ -68,7 +71,7 @@ def test_load_length_that_does_not_fit(doorway, prm):
     # a door 0.8 m wide: each robot alone passes, the 1.09 m formation does not
     doorway["obstacles"][0]["polygon"] = [[2.9, 0.0], [3.1, 0.0], [3.1, 2.1], [2.9, 2.1]]
     doorway["obstacles"][1]["polygon"] = [[2.9, 2.9], [3.1, 2.9], [3.1, 5.0], [2.9, 5.0]]
-    prm.update(max_roadmap_vertices=300, time_limit_s=60.0)
+    prm = dataclasses.replace(prm, max_roadmap_vertices=300, time_limit_s=60.0)
     err = _raises(PlanningError, doorway, prm)
     assert "load_length_m" in str(err) and "does not fit" in str(err) and "planner.time_limit_s" in str(err)
 
@@ -133,7 +136,7 @@ def test_waypoint_lists():
             "robot2": [[0, -0.25], [1, -0.25], [2, -0.25, 0.3]],
         },
     )
-    planned = build_trajectories(good, None, 0)
+    planned = build_trajectories(good, planner_settings(), 0)
     assert planned.waypoints.shape == (2, 3, 3) and planned.waypoints[0, 2, 2] == 0.3
     assert planned.start_poses[0].theta == pytest.approx(0.0)
     short = dict(base, waypoints={"robot1": [[0, 0.25], [1, 0.25]], "robot2": [[0, -0.25]]})
@@ -149,17 +152,17 @@ def test_waypoint_lists():
 
 def test_planner_choices(doorway, prm, conf_group):
     with pytest.raises(ConfigError) as err:
-        build_trajectories(doorway, dict(prm, name="lazyprm"), 0)
+        PLANNERS.parse({"name": "lazyprm"})
     assert err.value.key == "planner.name"
-    assert "none, prm, ompl_prm, prmstar, rrtconnect" in err.value.problem  # OMPL 2.0's bindings have no LazyPRM
+    assert "bitstar, fmt, none, ompl_prm, prm, prmstar, rrtconnect" in err.value.problem  # OMPL 2.0's: no LazyPRM
     with pytest.raises(ConfigError) as err:
         build_trajectories(doorway, conf_group("planner", "none"), 0)
     assert err.value.key == "planner.name" and "planning problem" in err.value.problem
     with pytest.raises(ConfigError) as err:
-        build_trajectories(doorway, dict(prm, neighbours=0), 0)
+        planner_settings(neighbours=0)
     assert err.value.key == "planner.neighbours"
     with pytest.raises(ConfigError) as err:
-        build_trajectories(doorway, dict(prm, turbo=True), 0)
+        planner_settings(turbo=True)
     assert err.value.key == "planner.turbo"
 
 
@@ -183,7 +186,7 @@ def test_a_given_path_through_an_obstacle_is_refused(conf_group):
     err = _raises(ScenarioError, paper)
     assert err.key == "path" and "bin" in err.problem
     paper["obstacles"][0]["polygon"] = [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]  # inside the turn
-    planned = build_trajectories(paper, None, 0)
+    planned = build_trajectories(paper, planner_settings(), 0)
     # inner robot disc edge at 1.0 - 0.22 m from the centre, box corner at 0.2 * sqrt(2) m
     assert planned.metrics["min_clearance_m"] == pytest.approx(0.78 - 0.2 * 2**0.5, abs=0.01)
 
@@ -197,5 +200,6 @@ def test_inputs_can_be_checked_without_planning(conf_group, doorway, prm):
     with pytest.raises(ScenarioError) as err:
         check_planning_inputs(doorway, prm)
     assert err.value.key == "problem.start"
-    with pytest.raises(ConfigError):
-        check_planning_inputs(conf_group("scenario", "doorway"), dict(prm, name="lazyprm"))
+    with pytest.raises(ConfigError) as err:
+        check_planning_inputs(conf_group("scenario", "doorway"), conf_group("planner", "none"))
+    assert err.value.key == "planner.name"

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from bench.plan_benchmark import planner_settings
 from methods.mpc.reference_trajectory import ReferenceTrajectory
 from methods.planning import build_trajectories
 from methods.planning.desired_curves import CurveView, DesiredCurves, DubinsChain, desired_trajectories
@@ -24,7 +25,7 @@ SEMICIRCLE = {
 
 @pytest.fixture(scope="module")
 def planned():
-    return build_trajectories(SEMICIRCLE, None, 0)
+    return build_trajectories(SEMICIRCLE, planner_settings("none"), 0)
 
 
 def test_curves_pass_through_the_waypoints(planned) -> None:
@@ -96,6 +97,6 @@ def test_waypoint_lists_have_no_geometry_beyond_their_points() -> None:
     scenario = {"name": "w", "load_length_m": 0.65, "height_m": 0.2,
                 "waypoints": {"robot1": [[0, 0.325, 0.2], [1, 0.325, 0.2]],
                               "robot2": [[0, -0.325, 0.2], [1, -0.325, 0.2]]}}
-    planned = build_trajectories(scenario, None, 0)
+    planned = build_trajectories(scenario, planner_settings("none"), 0)
     assert planned.curves is None
     assert all(isinstance(t, Polyline) for t in desired_trajectories(planned, "exact"))

@@ -12,7 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from methods.planning import Formation, Obstacle, PlannerSettings
+from bench.plan_benchmark import planner_settings
+from methods.planning import Formation, Obstacle
 from methods.planning.dubins_batch import dubins_lengths, poses_at, sample_paths
 from methods.planning.dubins_batch import dubins_words as batch_words
 from methods.planning.dubins_motion_checker import DubinsMotionChecker
@@ -63,7 +64,7 @@ def _motions(bounds, n, rng):
 @pytest.mark.parametrize("footprint", ["disc", "box"])
 def test_batched_check_agrees_with_the_replaced_one(world, footprint):
     bounds, obstacles = WORLDS[world]
-    settings = PlannerSettings(footprint=footprint)
+    settings = planner_settings(footprint=footprint)
     fp = FormationFootprint(Formation("side_by_side", 0.65), settings, obstacles, bounds, 0.2)
     radius = fp.turn_radius_m
     rng = np.random.default_rng(7)
@@ -84,7 +85,7 @@ def test_batched_check_agrees_with_the_replaced_one(world, footprint):
 
 def test_the_compiled_kernel_is_built():
     """Say so when the optional extension is missing (the NumPy fallback is then what runs)."""
-    fp = FormationFootprint(Formation("side_by_side", 0.65), PlannerSettings(), (), (0.0, 0.0, 5.0, 5.0), 0.2)
+    fp = FormationFootprint(Formation("side_by_side", 0.65), planner_settings(), (), (0.0, 0.0, 5.0, 5.0), 0.2)
     if fp.kernel() is None:
         pytest.skip("methods.planning._footprint_kernel is not built: pip install -e . builds it")
 

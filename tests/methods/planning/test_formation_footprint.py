@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from methods.planning import Formation, Obstacle, PlannerSettings
+from bench.plan_benchmark import planner_settings
+from methods.planning import Formation, Obstacle
 from methods.planning.formation_footprint import FormationFootprint
 from methods.planning.trajectory_check import FootprintShape, closest_approach
 
@@ -39,10 +40,10 @@ def _reference(fp_settings, poses, obstacles=OBSTACLES, bounds=BOUNDS, kind="sid
 @pytest.mark.parametrize(
     "settings",
     [
-        PlannerSettings(clearance_m=0.05),
-        PlannerSettings(clearance_m=0.0),
-        PlannerSettings(clearance_m=0.05, footprint_offset_m=0.15),
-        PlannerSettings(clearance_m=0.05, footprint="box"),
+        planner_settings(clearance_m=0.05),
+        planner_settings(clearance_m=0.0),
+        planner_settings(clearance_m=0.05, footprint_offset_m=0.15),
+        planner_settings(clearance_m=0.05, footprint="box"),
     ],
     ids=["disc", "disc_no_clearance", "disc_offset", "box"],
 )
@@ -65,7 +66,7 @@ def test_checker_agrees_with_the_independent_geometry(settings, kind):
 
 
 def test_the_rod_passes_over_low_obstacles_but_the_robots_do_not():
-    settings = PlannerSettings(clearance_m=0.02)
+    settings = planner_settings(clearance_m=0.02)
     low = (Obstacle(np.array([[0.95, -0.05], [1.05, -0.05], [1.05, 0.05], [0.95, 0.05]]), 0.1, "curb"),)
     fp = FormationFootprint(Formation("side_by_side", 0.65), settings, low, (-2, -2, 4, 4), 0.2)
     # the curb sits under the middle of the rod, between the robots: fine
@@ -80,7 +81,7 @@ def test_the_rod_passes_over_low_obstacles_but_the_robots_do_not():
 
 
 def test_bounds_are_walls():
-    settings = PlannerSettings(clearance_m=0.05)
+    settings = planner_settings(clearance_m=0.05)
     fp = FormationFootprint(Formation("side_by_side", 0.65), settings, (), (0.0, 0.0, 2.0, 2.0), 0.2)
     assert fp.valid_pose(1.0, 1.0, 0.0)
     # heading east, the robots sit at y = 1 +- 0.325 and need 0.27 to the walls
@@ -90,7 +91,7 @@ def test_bounds_are_walls():
 
 
 def test_no_obstacles_no_bounds():
-    fp = FormationFootprint(Formation("tandem", 0.65), PlannerSettings(), (), None, 0.2)
+    fp = FormationFootprint(Formation("tandem", 0.65), planner_settings(), (), None, 0.2)
     assert fp.valid_pose(100.0, -50.0, 1.0) and fp.valid(np.zeros((5, 3)))
 
 
@@ -105,7 +106,7 @@ def test_a_valid_motion_keeps_the_clearance_between_its_checked_poses():
     from methods.planning.dubins_motion_validator import DubinsMotionValidator
     from methods.planning.dubins_path import shortest_dubins
 
-    settings = PlannerSettings(clearance_m=0.05)
+    settings = planner_settings(clearance_m=0.05)
     formation = Formation("side_by_side", 0.65)
     start, goal = (0.0, 0.0, 0.0), (1.2, 0.0, 0.0)
     probe = FormationFootprint(formation, settings, (), None, 0.2)
@@ -135,7 +136,7 @@ def test_a_validator_checking_coarser_than_its_footprint_is_refused():
 
     from methods.planning.dubins_motion_validator import DubinsMotionValidator
 
-    fp = FormationFootprint(Formation("side_by_side", 0.65), PlannerSettings(), (), None, 0.2)
+    fp = FormationFootprint(Formation("side_by_side", 0.65), planner_settings(), (), None, 0.2)
     si = ob.SpaceInformation(ob.SE2StateSpace())
     with pytest.raises(ValueError, match="steps <= 0.06 m"):
         DubinsMotionValidator(si, fp, fp.turn_radius_m, 0.1)
@@ -156,7 +157,7 @@ def test_the_clearance_also_holds_across_a_junction_of_dubins_pieces():
     from methods.planning.dubins_motion_validator import DubinsMotionValidator
     from methods.planning.dubins_path import shortest_dubins
 
-    settings = PlannerSettings(clearance_m=0.05, footprint_offset_m=0.15)
+    settings = planner_settings(clearance_m=0.05, footprint_offset_m=0.15)
     formation = Formation("side_by_side", 0.65)
     start, goal = (0.0, 0.0, 0.0), (0.5947164402830869, 0.0321636624791399, -0.302419951526423)
     corner = np.array([-0.09028813509693774, 0.02966842027566835])

@@ -11,6 +11,7 @@ SCRIPT = textwrap.dedent(
     """
     import logging, sys, yaml
     from methods.errors import PlanningError
+    from bench.plan_benchmark import planner_settings
     from methods.planning import build_trajectories
     if sys.argv[1] == "debug":
         logging.basicConfig()
@@ -18,16 +19,17 @@ SCRIPT = textwrap.dedent(
     scenario = yaml.safe_load(open("conf/scenario/doorway.yaml"))
     scenario.pop("defaults")
     for name in ("prm", "ompl_prm", "rrtconnect"):
-        build_trajectories(scenario, {"name": name}, 1)
+        build_trajectories(scenario, planner_settings(name), 1)
     scenario["problem"]["goal"] = [1.0, 4.0, 0.0]
     scenario["obstacles"].append({"name": "box", "polygon": [[0.2, 3.0], [2.0, 3.0], [2.0, 3.3], [0.2, 3.3]],
                                   "height_m": 1.0})
+    quick = planner_settings("ompl_prm", time_limit_s=0.1)
     try:
-        build_trajectories(scenario, {"name": "ompl_prm", "time_limit_s": 0.1}, 0)
+        build_trajectories(scenario, quick, 0)
     except PlanningError:
         pass
     if sys.argv[1] == "raise":
-        build_trajectories(scenario, {"name": "ompl_prm", "time_limit_s": 0.1}, 0)
+        build_trajectories(scenario, quick, 0)
     """
 )
 

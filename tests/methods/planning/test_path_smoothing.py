@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from ompl import base as ob
 
-from methods.planning import Formation, Obstacle, PlannerSettings
+from bench.plan_benchmark import planner_settings
+from methods.planning import Formation, Obstacle
 from methods.planning.dubins_motion_validator import DubinsMotionValidator
 from methods.planning.formation_footprint import FormationFootprint
 from methods.planning.path_smoothing import best_headings, path_length, smooth_path
@@ -13,7 +14,7 @@ from methods.planning.path_smoothing import best_headings, path_length, smooth_p
 def _validator(obstacles=()):
     space = ob.SE2StateSpace()
     si = ob.SpaceInformation(space)
-    fp = FormationFootprint(Formation("side_by_side", 0.65), PlannerSettings(), obstacles, (-5, -5, 10, 5), 0.2)
+    fp = FormationFootprint(Formation("side_by_side", 0.65), planner_settings(), obstacles, (-5, -5, 10, 5), 0.2)
     v = DubinsMotionValidator(si, fp, 0.625, 0.06)
     v.either_way = False
     return v

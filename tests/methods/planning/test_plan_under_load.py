@@ -16,9 +16,9 @@ ROOT = Path(__file__).resolve().parents[3]
 PLAN = textwrap.dedent(
     """
     import hashlib, sys
-    from bench.plan_benchmark import load_group
+    from bench.plan_benchmark import load_group, planner_settings
     from methods.planning import build_trajectories
-    planned = build_trajectories(load_group("scenario", sys.argv[1]), load_group("planner", "prm"), int(sys.argv[2]))
+    planned = build_trajectories(load_group("scenario", sys.argv[1]), planner_settings("prm"), int(sys.argv[2]))
     print(hashlib.sha256(planned.waypoints.tobytes()).hexdigest(), planned.metrics["roadmap_vertices"])
     """
 )

@@ -4,21 +4,19 @@ from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
-from hydra.core.config_store import ConfigStore
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 import methods.planning as planning
+from bench.config_schema import register_schemas
+from bench.group_registries import PLANNERS
 from methods.planning import PlannerSettings, Scenario
-from methods.planning.config_schema import PlannerSchema, ScenarioSchema
 
 CONF = Path(__file__).resolve().parents[3] / "conf"
 
 
 def _compose(overrides):
-    cs = ConfigStore.instance()
-    cs.store(group="scenario", name="scenario_schema", node=ScenarioSchema)
-    cs.store(group="planner", name="planner_schema", node=PlannerSchema)
+    register_schemas()
     with initialize_config_dir(config_dir=str(CONF), version_base=None):
         return compose(overrides=overrides)
 
@@ -33,13 +31,8 @@ def test_every_scenario_composes_and_parses(name):
 @pytest.mark.parametrize("name", sorted(p.stem for p in (CONF / "planner").glob("*.yaml")))
 def test_every_planner_composes_and_parses(name):
     cfg = _compose([f"+planner={name}"])
-    settings = PlannerSettings.from_mapping(OmegaConf.to_container(cfg.planner, resolve=True))
-    assert settings.name == name
-
-
-def test_the_planner_yaml_defaults_match_the_dataclass():
-    cfg = OmegaConf.to_container(_compose(["+planner=prm"]).planner, resolve=True)
-    assert PlannerSettings.from_mapping(cfg) == PlannerSettings()
+    settings = PLANNERS.parse(OmegaConf.to_container(cfg.planner, resolve=True))
+    assert isinstance(settings, PlannerSettings) and settings.name == name
 
 
 def test_wrong_types_fail_at_composition():
@@ -70,10 +63,10 @@ def test_public_names_resolve():
 )
 def test_bad_planner_settings_name_the_key(key, value, says):
     from methods.errors import ConfigError
-    from methods.planning import PlannerSettings
 
+    prm = OmegaConf.to_container(_compose(["+planner=prm"]).planner, resolve=True)
     with pytest.raises(ConfigError) as err:
-        PlannerSettings.from_mapping({key: value})
+        PLANNERS.parse(prm | {key: value})
     assert err.value.key == f"planner.{key}" and says in err.value.problem
     assert "\n" not in str(err.value)
 

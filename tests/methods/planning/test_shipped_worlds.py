@@ -4,6 +4,7 @@ The clearance is re-checked from the output waypoints with `trajectory_check` (p
 not the planner's vectorised checker).
 """
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -58,22 +59,22 @@ def check_trajectories(scenario, planner, planned):
         start, goal = scenario["problem"]["start"], scenario["problem"]["goal"]
         np.testing.assert_allclose(centre[0], start[:2], atol=1e-9)
         np.testing.assert_allclose(centre[-1], goal[:2], atol=1e-9)
-        radius = planner["min_turn_radius_m"]
+        radius = planner.min_turn_radius_m
         for k in range(2):
             assert _circumradii(w[k, :, :2]).min() >= radius - 1e-6
         shape = FootprintShape(
-            planner["footprint"],
-            planner["robot_radius_m"],
-            planner["robot_length_m"],
-            planner["robot_width_m"],
-            planner["footprint_offset_m"],
+            planner.footprint,
+            planner.robot_radius_m,
+            planner.robot_length_m,
+            planner.robot_width_m,
+            planner.footprint_offset_m,
         )
         headings = np.stack([waypoint_headings(w[k]) for k in range(2)])
         closest = closest_approach(w, headings, shape, planned.obstacles, planned.bounds, scenario["height_m"])
         assert closest.clearance_m > 0.0, closest.describe()
         assert closest.clearance_m >= planned.metrics["min_clearance_m"] - 1e-12
         # between the planner's checked poses too: the re-check resamples the path every 5 cm
-        assert planned.metrics["min_clearance_m"] >= planner["clearance_m"] - 1e-12, closest.describe()
+        assert planned.metrics["min_clearance_m"] >= planner.clearance_m - 1e-12, closest.describe()
         m = planned.metrics
         assert m["planning_time_s"] > 0 and m["roadmap_vertices"] >= 2 and m["path_length_m"] > 0
         assert m["path_length_m"] >= math.dist(start[:2], goal[:2])
@@ -113,7 +114,7 @@ def test_the_dead_end_is_not_entered(conf_group):
 def test_planning_worlds_short(conf_group, name, planner_name):
     # A roadmap-size limit instead of the wall clock: the same result on a busy machine.
     scenario = conf_group("scenario", name)
-    planner = dict(conf_group("planner", planner_name), time_limit_s=60.0, max_roadmap_vertices=1000)
+    planner = dataclasses.replace(conf_group("planner", planner_name), time_limit_s=60.0, max_roadmap_vertices=1000)
     fine = dict(scenario, waypoint_spacing_m=0.03)  # the same plan, re-checked between the waypoints too
     for seed in range(2):
         check_trajectories(scenario, planner, build_trajectories(scenario, planner, seed))
@@ -164,9 +165,9 @@ ACCEPTANCE = Path(__file__).resolve().parent / "data" / "acceptance_worlds"
 @pytest.mark.parametrize("name", sorted(p.stem for p in (ACCEPTANCE / "scenario").glob("*.yaml")))
 def test_prm_solves_the_acceptance_worlds_in_95_percent_of_20_seeds(name):
     """Worlds of the shipped kinds, not shipped, kept to check the planner is not tuned to the shipped ones."""
-    from bench.plan_benchmark import load_group
+    from bench.plan_benchmark import load_group, planner_settings
 
-    scenario, planner = load_group("scenario", name, [ACCEPTANCE]), load_group("planner", "prm")
+    scenario, planner = load_group("scenario", name, [ACCEPTANCE]), planner_settings("prm")
     solved = 0
     for seed in range(20):
         try:
@@ -206,7 +207,7 @@ def test_a_slow_machine_gets_the_same_improved_path(conf_group, monkeypatch):
     def first_path_then_late(self, *args):
         found = query(self, *args)
         if found is not None:
-            offset[0] += 10.0 * planner["time_limit_s"]
+            offset[0] += 10.0 * planner.time_limit_s
         return found
 
     monkeypatch.setattr(ompl_planner, "time", SlowClock)
