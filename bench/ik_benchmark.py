@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from methods.ik.arm_model import ArmModel
-from methods.ik.ik_result import IKResult
+from methods.ik.ik_solver import IKResult
 from methods.ik.planar_arm import PlanarArm
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
 from methods.ik.reach_disc import reach_disc

@@ -13,23 +13,15 @@ from typing import Any
 _HOME = {
     "check_devices": "hardware.device_check",
     "format_reports": "hardware.device_check",
-    "DeviceReport": "hardware.drivers.robot_io",
     "HardwareBackend": "hardware.hardware_backend",
     "HardwareConfig": "hardware.hardware_config",
-    "Lifecycle": "hardware.lifecycle",
-    "LifecycleState": "hardware.lifecycle",
     "TrialTiming": "hardware.trial_timing",
-    "WheelOdometry": "hardware.wheel_odometry",
 }
 
 __all__ = [
-    "DeviceReport",
     "HardwareBackend",
     "HardwareConfig",
-    "Lifecycle",
-    "LifecycleState",
     "TrialTiming",
-    "WheelOdometry",
     "check_devices",
     "format_reports",
 ]

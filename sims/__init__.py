@@ -4,6 +4,4 @@
 holds the project's one URDF.
 """
 
-from sims.kinematic_backend import KinematicBackend
-
-__all__ = ["KinematicBackend"]
+__all__: list[str] = []

@@ -1,18 +1,99 @@
-"""What the backend needs from one robot's hardware, whatever the bus: the `RobotIO` protocol."""
+"""What the backend needs from one robot's hardware, whatever the bus: the `RobotIO` protocol.
+
+With the values it passes: a good reading (`RobotReading`), how a read or write went
+(`IoOutcome`), one action of a safe stop (`StopAction`) and a device's check line (`DeviceReport`).
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from hardware.drivers.device_report import DeviceReport
-from hardware.drivers.io_outcome import IoOutcome
-from hardware.drivers.robot_reading import RobotReading
-from hardware.drivers.stop_action import StopAction
 from hardware.timing_stats import TimingStats
+from methods.errors import HardwareFault
 
 __all__ = ["DeviceReport", "IoOutcome", "RobotIO", "RobotReading", "StopAction"]
+
+
+@dataclass(frozen=True)
+class RobotReading:
+    """One good reading of a robot's devices.
+
+    Attributes:
+        wheel_position_rad: (left, right) wheel angles, forward-positive, from power-up [rad].
+        wheel_velocity_radps: (left, right) wheel speeds, forward-positive [rad/s].
+        joints_rad: (4,) arm joint angles joint1..joint4 [rad].
+        stamp_s: ``time.monotonic()`` when the reading completed [s].
+    """
+
+    wheel_position_rad: tuple[float, float]
+    wheel_velocity_radps: tuple[float, float]
+    joints_rad: np.ndarray
+    stamp_s: float
+
+
+@dataclass(frozen=True)
+class IoOutcome:
+    """How one read or write of a robot went.
+
+    Attributes:
+        ok: Whether every transaction succeeded.
+        reading: The reading (reads that succeeded only).
+        reason: Why it failed (one line), else ``""``.
+        fault: A device fault that must stop the trial at once (a hardware error bit, a refused
+            command), else None. Transient failures (timeouts, corrupt replies) have none.
+        port_lost: Whether a serial port or CAN interface disappeared (also stops at once).
+    """
+
+    ok: bool
+    reading: RobotReading | None = None
+    reason: str = ""
+    fault: HardwareFault | None = None
+    port_lost: bool = False
+
+
+@dataclass(frozen=True)
+class StopAction:
+    """One action of a safe stop and how it went.
+
+    Attributes:
+        device: Device name (``"robot1/dxl12"``).
+        action: ``"zero velocity"``, ``"torque off"``, ``"quick stop"``.
+        ok: Whether the device confirmed it.
+        detail: Why not, else ``""``.
+        wall_s: ``time.monotonic()`` when it was attempted [s].
+    """
+
+    device: str
+    action: str
+    ok: bool
+    detail: str = ""
+    wall_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class DeviceReport:
+    """What ``hardware.check=true`` prints for one device.
+
+    Attributes:
+        robot: Robot name.
+        device: Device name (``"dxl12"``, ``"opencr"``, ``"can3"``).
+        device_id: Bus ID (Dynamixel ID or CANopen node ID).
+        model: Model name and number, or ``"no reply"``.
+        firmware: Firmware version, or ``""``.
+        state: Torque, operating mode, errors, voltage ... in words.
+        ok: Whether it answered and reports no error.
+    """
+
+    robot: str
+    device: str
+    device_id: int
+    model: str
+    firmware: str
+    state: str
+    ok: bool
 
 
 @runtime_checkable

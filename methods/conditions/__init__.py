@@ -6,35 +6,25 @@ so two methods with the same seed meet the same realisation.
 
 from methods.conditions.command_delay import CommandDelay
 from methods.conditions.condition_settings import ConditionLevels, ConditionSettings
-from methods.conditions.condition_streams import STREAM_NAMES, condition_stream
+from methods.conditions.condition_streams import condition_stream
 from methods.conditions.delay_compensation import DelayCompensation
 from methods.conditions.gilbert_elliott_channel import GilbertElliottChannel
-from methods.conditions.leader_follower_link import (
-    FollowerInput,
-    LeaderFollowerLink,
-    LinkView,
-    follower_input,
-    hold_decision,
-)
-from methods.conditions.link_channel import Delivered, LinkChannel, RadioMedium
+from methods.conditions.leader_follower_link import LeaderFollowerLink, follower_input, hold_decision
+from methods.conditions.link_channel import LinkChannel, RadioMedium
 from methods.conditions.link_messages import FollowerStatus, LeaderMessage, leader_ee_ahead
 from methods.conditions.physical_disturbances import PhysicalDisturbances, draw_disturbances
 from methods.conditions.pose_sensor import PoseSensor
 
 __all__ = [
-    "STREAM_NAMES",
     "CommandDelay",
     "ConditionLevels",
     "ConditionSettings",
     "DelayCompensation",
-    "Delivered",
-    "FollowerInput",
     "FollowerStatus",
     "GilbertElliottChannel",
     "LeaderFollowerLink",
     "LeaderMessage",
     "LinkChannel",
-    "LinkView",
     "PhysicalDisturbances",
     "PoseSensor",
     "RadioMedium",

@@ -1,21 +1,7 @@
 """Trial controllers: the leader-follower method (Algorithms 1 and 2) and whole-body SLQ MPC."""
 
 from methods.control.leader_follower_controller import LeaderFollowerController
-from methods.control.trial_controller import (
-    ControllerEvent,
-    ControllerStep,
-    Observation,
-    RobotObservation,
-    TrialController,
-)
+from methods.control.trial_controller import Observation, RobotObservation
 from methods.control.whole_body_mpc_controller import WholeBodyMpcController
 
-__all__ = [
-    "ControllerEvent",
-    "ControllerStep",
-    "LeaderFollowerController",
-    "Observation",
-    "RobotObservation",
-    "TrialController",
-    "WholeBodyMpcController",
-]
+__all__ = ["LeaderFollowerController", "Observation", "RobotObservation", "WholeBodyMpcController"]

@@ -20,8 +20,7 @@ from methods.base_tracking.base_controller import BaseController
 from methods.control.trial_controller import ControllerEvent, ControllerStep, EventLog, Observation
 from methods.drive_model import DriveModel
 from methods.errors import IKError
-from methods.ik.leader_follower_ik import LeaderFollowerIK
-from methods.ik.leader_follower_result import LeaderFollowerResult
+from methods.ik.leader_follower_ik import LeaderFollowerIK, LeaderFollowerResult
 from methods.robot_state import Pose2D, RobotCommand
 from methods.sync.leader_selection import LeaderSelection
 from methods.sync.sync_policy import SyncDecision, SyncPolicy

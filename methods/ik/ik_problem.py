@@ -9,7 +9,7 @@ import numpy as np
 
 from methods.errors import ConfigError, IKError
 from methods.ik.arm_model import ArmModel
-from methods.ik.ik_result import IKResult, IKStatus
+from methods.ik.ik_solver import IKResult, IKStatus
 from methods.ik.ik_tolerances import IKTolerances
 
 __all__ = ["IKProblem"]

@@ -9,7 +9,7 @@ import numpy as np
 
 from methods.ik.arm_model import ArmModel
 from methods.ik.ik_problem import IKProblem
-from methods.ik.ik_result import IKResult
+from methods.ik.ik_solver import IKResult
 
 __all__ = ["IKSolverBase"]
 

@@ -1,16 +1,38 @@
-"""The paper's leader-follower inverse kinematics (Algorithm 2)."""
+"""The paper's leader-follower inverse kinematics (Algorithm 2) and its step's outcome."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
-from methods.ik.ik_solver import IKSolver
-from methods.ik.leader_follower_result import LeaderFollowerResult
+from methods.ik.ik_solver import IKResult, IKSolver
 from methods.robot_state import Pose2D
 
-__all__ = ["LeaderFollowerIK", "LeaderLink"]
+__all__ = ["LeaderFollowerIK", "LeaderFollowerResult", "LeaderLink"]
+
+
+@dataclass(frozen=True)
+class LeaderFollowerResult:
+    """Both arms' solutions of one step.
+
+    Attributes:
+        leader: The leader's result, points in the leader's base frame.
+        follower: The follower's result, points in the follower's base frame.
+        leader_ee_world: (3,) the leader's estimated end-effector position in the world, from
+            its solved joints and base pose, in [m]; the follower's load-length anchor.
+    """
+
+    leader: IKResult
+    follower: IKResult
+    leader_ee_world: np.ndarray
+
+    @property
+    def feasible(self) -> bool:
+        """Whether both solutions are feasible."""
+        return self.leader.feasible and self.follower.feasible
+
 
 #: What the follower receives of the leader's end effector (world [m]) when the leader sends it:
 #: the leader-to-follower communication link (identity: an ideal link).

@@ -16,7 +16,7 @@ import numpy as np
 from methods.errors import ConfigError, check_in_range, check_non_negative, check_positive
 from methods.ik.arm_model import ArmModel
 from methods.ik.ik_problem import IKProblem
-from methods.ik.ik_result import IKResult
+from methods.ik.ik_solver import IKResult
 from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 from methods.ik.sqp_python_loop import SqpPythonLoop, SqpSettings

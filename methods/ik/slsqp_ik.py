@@ -11,7 +11,7 @@ from scipy.optimize import Bounds, minimize
 from methods.errors import check_in_range, check_positive
 from methods.ik.arm_model import ArmModel
 from methods.ik.ik_problem import IKProblem
-from methods.ik.ik_result import IKResult
+from methods.ik.ik_solver import IKResult
 from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 

@@ -4,8 +4,4 @@
 and the arm's closed form (`omx_kinematics`), the reference r(t), the relaxed log barrier.
 """
 
-from methods.mpc.mpc_settings import MpcSettings
-from methods.mpc.slq_mpc import SlqMpc
-from methods.mpc.whole_body_controller import WholeBodyController
-
-__all__ = ["MpcSettings", "SlqMpc", "WholeBodyController"]
+__all__: list[str] = []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["URDF_NAME", "urdf_path"]
+__all__ = ["urdf_path"]
 
 #: File name of the TurtleBot3 Waffle Pi + OpenMANIPULATOR-X description.
 URDF_NAME = "turtlebot3_waffle_pi_omx.urdf"

@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from methods.ik.arm_model import ArmModel
-from methods.ik.ik_result import IKStatus
+from methods.ik.ik_solver import IKStatus
 from methods.ik.proxsuite_sqp import ProxsuiteSQP
 from methods.ik.slsqp_ik import SlsqpIK
 from sims.assets import urdf_path
