@@ -20,22 +20,24 @@ from methods.planning.planned_trajectories import Obstacle, PlannedTrajectories
 from methods.robot_state import Pose2D
 
 WORLD_FRAME = "world"
-_ROBOT_COLOURS = {"robot1": (0.12, 0.47, 0.71), "robot2": (1.0, 0.50, 0.05)}
+ROBOT_COLOURS = {"robot1": (0.12, 0.47, 0.71), "robot2": (1.0, 0.50, 0.05)}
 _ROD_DIAMETER_M = 0.02
 #: Load-length errors [m] at which the rod is drawn fully green and fully red.
 _ROD_GREEN_M, _ROD_RED_M = 0.005, 0.05
 
-_IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def _to_ns(time_s: float) -> int:
+def to_ns(time_s: float) -> int:
+    """A time in [s] as integer nanoseconds (0 for a negative or non-finite time)."""
     t = float(time_s)
     if not math.isfinite(t) or t < 0.0:
         return 0
     return int(round(t * 1e9))
 
 
-def _stamp(ns: int) -> dict[str, int]:
+def ros_time(ns: int) -> dict[str, int]:
+    """Nanoseconds as Foxglove's ``{sec, nsec}`` time."""
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
@@ -44,7 +46,8 @@ def _num(x: float) -> float | None:
     return f if math.isfinite(f) else None
 
 
-def _scalar(value: Any) -> float | int | str | bool | None:
+def scalar(value: Any) -> float | int | str | bool | None:
+    """A value as JSON can hold it: numbers, strings, booleans; None for a non-finite float."""
     if value is None or isinstance(value, bool | str):
         return value
     if isinstance(value, int | np.integer):
@@ -56,7 +59,8 @@ def _scalar(value: Any) -> float | int | str | bool | None:
     return str(value)
 
 
-def _vector(v: tuple[float, ...] | np.ndarray) -> dict[str, float]:
+def vector(v: tuple[float, ...] | np.ndarray) -> dict[str, float]:
+    """The first three entries of ``v`` as a Foxglove ``Vector3`` [m]."""
     return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
 
 
@@ -64,19 +68,21 @@ def _quaternion(q: np.ndarray) -> dict[str, float]:
     return {"x": float(q[0]), "y": float(q[1]), "z": float(q[2]), "w": float(q[3])}
 
 
-def _pose(position: tuple[float, ...] | np.ndarray, rotation: np.ndarray) -> dict[str, Any]:
-    return {"position": _vector(position), "orientation": _quaternion(rotation)}
+def pose_message(position: tuple[float, ...] | np.ndarray, rotation: np.ndarray) -> dict[str, Any]:
+    """A Foxglove ``Pose``: ``position`` [m] and the quaternion ``rotation`` (x, y, z, w)."""
+    return {"position": vector(position), "orientation": _quaternion(rotation)}
 
 
-def _colour(r: float, g: float, b: float, a: float) -> dict[str, float]:
+def rgba(r: float, g: float, b: float, a: float) -> dict[str, float]:
+    """A Foxglove ``Color`` from components in [0, 1]."""
     return {"r": float(r), "g": float(g), "b": float(b), "a": float(a)}
 
 
-def _z_to(direction: np.ndarray) -> np.ndarray:
+def z_to(direction: np.ndarray) -> np.ndarray:
     """Shortest-arc quaternion (x, y, z, w) that turns +z onto the unit ``direction``."""
     dx, dy, dz = (float(v) for v in direction)
     if dz > 1.0 - 1e-12:
-        return _IDENTITY.copy()
+        return IDENTITY.copy()
     if dz < -1.0 + 1e-12:
         return np.array([1.0, 0.0, 0.0, 0.0])
     # q = (z x d, 1 + z.d) normalised; z x d = (-dy, dx, 0)
@@ -85,17 +91,19 @@ def _z_to(direction: np.ndarray) -> np.ndarray:
     return np.array([-dy / norm, dx / norm, 0.0, w / norm])
 
 
-def _frame_transform(stamp: dict[str, int], t: LinkTransform, robot: str) -> dict[str, Any]:
+def frame_transform(stamp: dict[str, int], t: LinkTransform, robot: str) -> dict[str, Any]:
+    """The ``FrameTransform`` of link transform ``t`` of ``robot`` at ``stamp``."""
     return {
         "timestamp": stamp,
         "parent_frame_id": f"{robot}/{t.parent}",
         "child_frame_id": f"{robot}/{t.child}",
-        "translation": _vector(t.translation),
+        "translation": vector(t.translation),
         "rotation": _quaternion(t.rotation),
     }
 
 
-def _entity(stamp: dict[str, int], frame_id: str, entity_id: str, *, frame_locked: bool) -> dict[str, Any]:
+def scene_entity(stamp: dict[str, int], frame_id: str, entity_id: str, *, frame_locked: bool) -> dict[str, Any]:
+    """An empty ``SceneEntity`` in ``frame_id``: the caller adds its primitives."""
     return {
         "timestamp": stamp,
         "frame_id": frame_id,
@@ -114,30 +122,33 @@ def _entity(stamp: dict[str, int], frame_id: str, entity_id: str, *, frame_locke
     }
 
 
-def _scene(entities: list[dict[str, Any]]) -> dict[str, Any]:
+def scene_update(entities: list[dict[str, Any]]) -> dict[str, Any]:
+    """A ``SceneUpdate`` that adds ``entities`` and deletes nothing."""
     return {"deletions": [], "entities": entities}
 
 
-def _cylinder(centre: tuple[float, ...], rotation: np.ndarray, size: tuple[float, ...],
-              colour: dict[str, float]) -> dict[str, Any]:
-    return {"pose": _pose(centre, rotation), "size": _vector(size), "bottom_scale": 1.0, "top_scale": 1.0,
+def cylinder(centre: tuple[float, ...], rotation: np.ndarray, size: tuple[float, ...],
+             colour: dict[str, float]) -> dict[str, Any]:
+    """A ``CylinderPrimitive`` at ``centre`` [m], turned by ``rotation``, of ``size`` [m]."""
+    return {"pose": pose_message(centre, rotation), "size": vector(size), "bottom_scale": 1.0, "top_scale": 1.0,
             "color": colour}
 
 
 def _line(points: np.ndarray, colour: dict[str, float], thickness: float, kind: int = LINE_STRIP) -> dict:
     return {
         "type": kind,
-        "pose": _pose((0.0, 0.0, 0.0), _IDENTITY),
+        "pose": pose_message((0.0, 0.0, 0.0), IDENTITY),
         "thickness": float(thickness),
         "scale_invariant": True,
-        "points": [_vector(p) for p in points],
+        "points": [vector(p) for p in points],
         "color": colour,
         "colors": [],
         "indices": [],
     }
 
 
-def _obstacle_entity(obstacle: Obstacle, index: int, stamp: dict[str, int]) -> dict[str, Any]:
+def obstacle_entity(obstacle: Obstacle, index: int, stamp: dict[str, int]) -> dict[str, Any]:
+    """The prism of obstacle ``index`` as a triangle mesh (walls and top) in the world frame."""
     polygon = np.asarray(obstacle.polygon, dtype=float)
     if _signed_area(polygon) < 0.0:
         polygon = polygon[::-1]
@@ -149,57 +160,60 @@ def _obstacle_entity(obstacle: Obstacle, index: int, stamp: dict[str, int]) -> d
         points += [(x0, y0, 0.0), (x1, y1, 0.0), (x1, y1, h), (x0, y0, 0.0), (x1, y1, h), (x0, y0, h)]
     for a, b, c in _ear_clip(polygon):
         points += [(*polygon[a], h), (*polygon[b], h), (*polygon[c], h)]
-    entity = _entity(stamp, WORLD_FRAME, f"obstacle/{index}/{obstacle.name}", frame_locked=False)
+    entity = scene_entity(stamp, WORLD_FRAME, f"obstacle/{index}/{obstacle.name}", frame_locked=False)
     entity["triangles"] = [{
-        "pose": _pose((0.0, 0.0, 0.0), _IDENTITY),
-        "points": [_vector(p) for p in points],
-        "color": _colour(0.55, 0.55, 0.58, 0.85),
+        "pose": pose_message((0.0, 0.0, 0.0), IDENTITY),
+        "points": [vector(p) for p in points],
+        "color": rgba(0.55, 0.55, 0.58, 0.85),
         "colors": [],
         "indices": [],
     }]
     outline = np.column_stack([polygon, np.full(k, h)])
-    entity["lines"] = [_line(outline, _colour(0.2, 0.2, 0.2, 1.0), 2.0, kind=1)]
+    entity["lines"] = [_line(outline, rgba(0.2, 0.2, 0.2, 1.0), 2.0, kind=1)]
     entity["texts"] = [{
-        "pose": _pose((*polygon.mean(axis=0), h + 0.1), _IDENTITY),
+        "pose": pose_message((*polygon.mean(axis=0), h + 0.1), IDENTITY),
         "billboard": True,
         "font_size": 14.0,
         "scale_invariant": True,
-        "color": _colour(0.1, 0.1, 0.1, 1.0),
+        "color": rgba(0.1, 0.1, 0.1, 1.0),
         "text": obstacle.name,
     }]
     return entity
 
 
-def _trajectory_entities(trajectories: PlannedTrajectories, stamp: dict[str, int]) -> list[dict[str, Any]]:
+def trajectory_entities(trajectories: PlannedTrajectories, stamp: dict[str, int]) -> list[dict[str, Any]]:
+    """Both robots' desired end-effector paths as line strips in the world frame."""
     entities = []
     for i, name in enumerate(ROBOTS):
-        r, g, b = _ROBOT_COLOURS[name]
+        r, g, b = ROBOT_COLOURS[name]
         waypoints = trajectories.waypoints[i]
-        entity = _entity(stamp, WORLD_FRAME, f"{name}/desired", frame_locked=False)
+        entity = scene_entity(stamp, WORLD_FRAME, f"{name}/desired", frame_locked=False)
         floor = waypoints.copy()
         floor[:, 2] = 0.002
-        entity["lines"] = [_line(waypoints, _colour(r, g, b, 1.0), 3.0),
-                           _line(floor, _colour(r, g, b, 0.4), 1.5)]
+        entity["lines"] = [_line(waypoints, rgba(r, g, b, 1.0), 3.0),
+                           _line(floor, rgba(r, g, b, 0.4), 1.5)]
         entities.append(entity)
     return entities
 
 
-def _rod_entity(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+def rod_entity(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+    """The rod between the two end effectors, coloured by its load-length error."""
     a, b = (np.asarray(r.ee, dtype=float) for r in record.robots)
     span = b - a
     length = float(np.linalg.norm(span))
-    entity = _entity(stamp, WORLD_FRAME, "rod", frame_locked=False)
+    entity = scene_entity(stamp, WORLD_FRAME, "rod", frame_locked=False)
     if length < 1e-9 or not math.isfinite(length):
         return entity
     error = abs(float(record.load_length_error_m))
     red = min(max((error - _ROD_GREEN_M) / (_ROD_RED_M - _ROD_GREEN_M), 0.0), 1.0) if math.isfinite(error) else 1.0
-    entity["cylinders"] = [_cylinder(tuple((a + b) / 2), _z_to(span / length),
+    entity["cylinders"] = [cylinder(tuple((a + b) / 2), z_to(span / length),
                                      (_ROD_DIAMETER_M, _ROD_DIAMETER_M, length),
-                                     _colour(red, 1.0 - 0.7 * red, 0.1, 1.0))]
+                                     rgba(red, 1.0 - 0.7 * red, 0.1, 1.0))]
     return entity
 
 
-def _commands_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+def commands_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+    """Both robots' commands of one step (base velocities, joint targets)."""
     message: dict[str, Any] = {"timestamp": stamp, "step": int(record.step), "time_s": float(record.time_s)}
     for name, r in zip(ROBOTS, record.robots, strict=True):
         message[name] = {
@@ -219,8 +233,8 @@ def _robot_state(r: RobotStepRecord) -> dict[str, Any]:
         "y_true_m": float(r.pose_true.y),
         "theta_true_rad": float(r.pose_true.theta),
         "joints_rad": [float(q) for q in r.joints],
-        "ee_m": _vector(r.ee),
-        "ee_desired_m": _vector(r.ee_desired),
+        "ee_m": vector(r.ee),
+        "ee_desired_m": vector(r.ee_desired),
         "tracking_error_m": float(r.tracking_error_m),
         "target_index": int(r.target_index),
         "stopped": bool(r.stopped),
@@ -228,7 +242,8 @@ def _robot_state(r: RobotStepRecord) -> dict[str, Any]:
     }
 
 
-def _state_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+def state_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+    """Both robots' measured state of one step."""
     message: dict[str, Any] = {"timestamp": stamp, "step": int(record.step), "time_s": float(record.time_s)}
     for name, r in zip(ROBOTS, record.robots, strict=True):
         message[name] = _robot_state(r)
@@ -236,7 +251,8 @@ def _state_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
     return message
 
 
-def _step_metrics_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+def step_metrics_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
+    """The step's figures: rod length and its error, tracking errors [m], IK and control times [s]."""
     r1, r2 = record.robots
     leader, follower = (r2, r1) if r2.is_leader and not r1.is_leader else (r1, r2)
     return {
@@ -260,7 +276,8 @@ def _pose2d(pose: Pose2D) -> dict[str, float]:
     return {"x_m": float(pose.x), "y_m": float(pose.y), "theta_rad": float(pose.theta)}
 
 
-def _world_message(trajectories: PlannedTrajectories, stamp: dict[str, int]) -> dict[str, Any]:
+def world_message(trajectories: PlannedTrajectories, stamp: dict[str, int]) -> dict[str, Any]:
+    """The trial's world: waypoints, start poses, obstacles, bounds and the planning metrics."""
     return {
         "timestamp": stamp,
         "waypoints_m": {name: trajectories.waypoints[i].tolist() for i, name in enumerate(ROBOTS)},
@@ -271,11 +288,11 @@ def _world_message(trajectories: PlannedTrajectories, stamp: dict[str, int]) -> 
             for o in trajectories.obstacles
         ],
         "bounds_m": None if trajectories.bounds is None else [float(b) for b in trajectories.bounds],
-        "planning_metrics": {str(k): _scalar(v) for k, v in trajectories.metrics.items()},
+        "planning_metrics": {str(k): scalar(v) for k, v in trajectories.metrics.items()},
     }
 
 
-def _derived_events(previous: StepRecord, record: StepRecord) -> list[tuple[str, str]]:
+def derived_events(previous: StepRecord, record: StepRecord) -> list[tuple[str, str]]:
     """Target switches (one line when both robots advance together, as Stop-and-Sync makes them) and stops."""
     events = []
     switched = [(name, before.target_index, now.target_index)
@@ -291,7 +308,7 @@ def _derived_events(previous: StepRecord, record: StepRecord) -> list[tuple[str,
     return events
 
 
-def _plain_config(config: Mapping[str, Any]) -> dict[str, Any]:
+def plain_config(config: Mapping[str, Any]) -> dict[str, Any]:
     """A JSON-safe nested dict of ``config`` (an OmegaConf DictConfig or a plain mapping)."""
     container: Any = config
     try:
@@ -315,7 +332,7 @@ def _json_safe(value: Any) -> Any:
         return {str(k): _json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple | np.ndarray):
         return [_json_safe(v) for v in value]
-    return _scalar(value)
+    return scalar(value)
 
 
 def _signed_area(polygon: np.ndarray) -> float:

@@ -45,29 +45,29 @@ from bench.arm_link_chain import ArmLinkChain, axis_angle_quaternion
 from bench.foxglove_schemas import FOXGLOVE_SCHEMAS, LOG_LEVELS
 from bench.harness_log_schemas import HARNESS_SCHEMAS
 from bench.mcap_messages import (  # the sink's message builders
-    _IDENTITY,
-    _ROBOT_COLOURS,
+    IDENTITY,
+    ROBOT_COLOURS,
     WORLD_FRAME,
-    _colour,
-    _commands_message,
-    _cylinder,
-    _derived_events,
-    _entity,
-    _frame_transform,
-    _obstacle_entity,
-    _plain_config,
-    _pose,
-    _rod_entity,
-    _scalar,
-    _scene,
-    _stamp,
-    _state_message,
-    _step_metrics_message,
-    _to_ns,
-    _trajectory_entities,
-    _vector,
-    _world_message,
-    _z_to,
+    commands_message,
+    cylinder,
+    derived_events,
+    frame_transform,
+    obstacle_entity,
+    plain_config,
+    pose_message,
+    rgba,
+    rod_entity,
+    ros_time,
+    scalar,
+    scene_entity,
+    scene_update,
+    state_message,
+    step_metrics_message,
+    to_ns,
+    trajectory_entities,
+    vector,
+    world_message,
+    z_to,
 )
 from bench.step_record import ROBOTS, StepRecord
 from methods.errors import ConfigError, HarnessError, check_choice, check_non_negative, check_positive
@@ -147,7 +147,7 @@ class McapTrialSink:
         self.chain = chain if chain is not None else ArmLinkChain()
         self._base_frames = [f"{name}/{self.chain.root}" for name in ROBOTS]
         self._revolute = [
-            [(f"{name}/{j.parent}", f"{name}/{j.child}", _vector(j.origin), tuple(float(a) for a in j.axis))
+            [(f"{name}/{j.parent}", f"{name}/{j.child}", vector(j.origin), tuple(float(a) for a in j.axis))
              for j in self.chain.joints if j.axis is not None]
             for name in ROBOTS
         ]
@@ -170,23 +170,23 @@ class McapTrialSink:
         """Write the config, the planned world, the static scene and the fixed link transforms."""
         self._open()
         self._trajectories = trajectories
-        stamp = _stamp(0)
-        self._write("/config", 0, {"timestamp": stamp, "config": _plain_config(config)})
-        self._write("/world", 0, _world_message(trajectories, stamp))
-        self._write("/scene/obstacles", 0, _scene([_obstacle_entity(o, i, stamp) for i, o in
+        stamp = ros_time(0)
+        self._write("/config", 0, {"timestamp": stamp, "config": plain_config(config)})
+        self._write("/world", 0, world_message(trajectories, stamp))
+        self._write("/scene/obstacles", 0, scene_update([obstacle_entity(o, i, stamp) for i, o in
                                                          enumerate(trajectories.obstacles)]))
-        self._write("/scene/trajectories", 0, _scene(_trajectory_entities(trajectories, stamp)))
-        self._write("/scene/robots", 0, _scene(self._robot_entities(stamp)))
+        self._write("/scene/trajectories", 0, scene_update(trajectory_entities(trajectories, stamp)))
+        self._write("/scene/robots", 0, scene_update(self._robot_entities(stamp)))
         for name in ROBOTS:
             for t in self.chain.fixed:
-                self._write("/tf", 0, _frame_transform(stamp, t, name))
+                self._write("/tf", 0, frame_transform(stamp, t, name))
         self._flush()
 
     def step(self, record: StepRecord) -> None:
         """Write one control step: transforms, rod, targets (when they change), commands, state, metrics."""
         self._open()
-        ns = _to_ns(record.time_s)
-        stamp = _stamp(ns)
+        ns = to_ns(record.time_s)
+        stamp = ros_time(ns)
         due = self._last_scene_ns is None or ns - self._last_scene_ns >= self.scene_period_s * 1e9 - 1
         if due:
             self._write_scene(record, ns, stamp)
@@ -198,11 +198,11 @@ class McapTrialSink:
                 if target is not None:
                     self._write(f"/{name}/target", ns, {"timestamp": stamp, "frame_id": WORLD_FRAME,
                                                         "pose": target})
-        self._write("/commands", ns, _commands_message(record, stamp))
-        self._write("/state", ns, _state_message(record, stamp))
-        self._write("/metrics/step", ns, _step_metrics_message(record, stamp))
+        self._write("/commands", ns, commands_message(record, stamp))
+        self._write("/state", ns, state_message(record, stamp))
+        self._write("/metrics/step", ns, step_metrics_message(record, stamp))
         if self.derive_events and self._previous is not None:
-            for level, message in _derived_events(self._previous, record):
+            for level, message in derived_events(self._previous, record):
                 self._log(ns, level, message)
         self._previous = record
         self._maybe_flush(ns)
@@ -229,14 +229,14 @@ class McapTrialSink:
                     "translation": translation,
                     "rotation": {"x": axis[0] * sh, "y": axis[1] * sh, "z": axis[2] * sh, "w": math.cos(h)},
                 })
-        self._write("/scene/rod", ns, _scene([_rod_entity(record, stamp)]))
+        self._write("/scene/rod", ns, scene_update([rod_entity(record, stamp)]))
         self._last_scene_ns = ns
 
     def event(self, time_s: float, level: str, message: str) -> None:
         """Write a `foxglove.Log` line; errors are flushed at once."""
         self._open()
         check_choice("level", level, tuple(LOG_LEVELS))
-        ns = _to_ns(time_s)
+        ns = to_ns(time_s)
         self._log(ns, level, message)
         if LOG_LEVELS[level] >= LOG_LEVELS["error"]:
             self._flush()
@@ -250,11 +250,11 @@ class McapTrialSink:
         try:
             writer = self._open()
             if self._scene_pending is not None:  # the last step's scene was skipped by scene_period_s
-                pending_ns = _to_ns(self._scene_pending.time_s)
-                self._write_scene(self._scene_pending, pending_ns, _stamp(pending_ns))
+                pending_ns = to_ns(self._scene_pending.time_s)
+                self._write_scene(self._scene_pending, pending_ns, ros_time(pending_ns))
             ns = self._last_log_ns
-            plain = {str(k): _scalar(v) for k, v in metrics.items()}
-            self._write("/metrics/final", ns, {"timestamp": _stamp(ns), "metrics": plain})
+            plain = {str(k): scalar(v) for k, v in metrics.items()}
+            self._write("/metrics/final", ns, {"timestamp": ros_time(ns), "metrics": plain})
             writer.finish()
         finally:
             self._finished = True
@@ -299,7 +299,7 @@ class McapTrialSink:
 
     def _log(self, ns: int, level: str, message: str) -> None:
         self._write("/events", ns, {
-            "timestamp": _stamp(ns),
+            "timestamp": ros_time(ns),
             "level": LOG_LEVELS[level],
             "message": str(message),
             "name": _LOGGER_NAME,
@@ -326,21 +326,21 @@ class McapTrialSink:
         j = min(i + 1, len(waypoints) - 1)
         direction = waypoints[j] - waypoints[max(j - 1, 0)]
         heading = math.atan2(direction[1], direction[0])
-        return _pose(waypoints[i], axis_angle_quaternion((0.0, 0.0, 1.0), heading))
+        return pose_message(waypoints[i], axis_angle_quaternion((0.0, 0.0, 1.0), heading))
 
     def _robot_entities(self, stamp: dict[str, int]) -> list[dict[str, Any]]:
         entities = []
         for name in ROBOTS:
-            colour = _colour(*_ROBOT_COLOURS[name], 1.0)
-            dark = _colour(0.15, 0.15, 0.15, 1.0)
+            colour = rgba(*ROBOT_COLOURS[name], 1.0)
+            dark = rgba(0.15, 0.15, 0.15, 1.0)
             wheel_q = axis_angle_quaternion((1.0, 0.0, 0.0), math.pi / 2)
             wheels = [
-                _cylinder((0.0, side * _WHEEL_Y, _WHEEL_Z), wheel_q,
+                cylinder((0.0, side * _WHEEL_Y, _WHEEL_Z), wheel_q,
                           (2 * _WHEEL_RADIUS, 2 * _WHEEL_RADIUS, _WHEEL_WIDTH), dark)
                 for side in (1.0, -1.0)
             ]
-            base = _entity(stamp, f"{name}/base_link", f"{name}/chassis", frame_locked=True)
-            base["cubes"] = [{"pose": _pose(_CHASSIS_CENTRE, _IDENTITY), "size": _vector(_CHASSIS_SIZE),
+            base = scene_entity(stamp, f"{name}/base_link", f"{name}/chassis", frame_locked=True)
+            base["cubes"] = [{"pose": pose_message(_CHASSIS_CENTRE, IDENTITY), "size": vector(_CHASSIS_SIZE),
                               "color": colour}]
             base["cylinders"] = wheels
             entities.append(base)
@@ -351,10 +351,10 @@ class McapTrialSink:
                 length = float(np.linalg.norm(segment))
                 if length < 1e-9:
                     continue
-                link = _entity(stamp, f"{name}/{joint.parent}", f"{name}/{joint.parent}", frame_locked=True)
-                link["cylinders"] = [_cylinder(tuple(segment / 2), _z_to(segment / length),
+                link = scene_entity(stamp, f"{name}/{joint.parent}", f"{name}/{joint.parent}", frame_locked=True)
+                link["cylinders"] = [cylinder(tuple(segment / 2), z_to(segment / length),
                                                (_LINK_DIAMETER_M, _LINK_DIAMETER_M, length),
-                                               _colour(0.75, 0.75, 0.78, 1.0))]
+                                               rgba(0.75, 0.75, 0.78, 1.0))]
                 entities.append(link)
         return entities
 

@@ -24,7 +24,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
 COLUMN_WIDTH_IN = 3.5
-_STOP_GREY = "0.88"
+STOP_GREY = "0.88"
 ROBOTS = ("robot1", "robot2")
 ROBOT_COLOURS = {"robot1": "#1f77b4", "robot2": "#ff7f0e"}
 JOINT_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a")
@@ -35,7 +35,7 @@ METHOD_COLOURS = ("#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17bec
 def group_colours(labels: Sequence[str]) -> dict[str, str]:
     """A colour per group label, by the labels' order: pass the same map to every figure of a report."""
     return {label: METHOD_COLOURS[i % len(METHOD_COLOURS)] for i, label in enumerate(labels)}
-_STYLE = {
+STYLE = {
     "font.size": 8,
     "axes.titlesize": 8,
     "axes.labelsize": 8,
@@ -63,16 +63,17 @@ def save_figure(fig: Figure, out_dir: Path, name: str, formats: Sequence[str] = 
     return paths
 
 
-def _panels(n_rows: int, n_cols: int = 1, *, row_height_in: float = 1.05, sharex: bool | str = "col",
-            sharey: bool | str = False, stamp: str = "") -> tuple[Figure, np.ndarray]:
-    with plt.rc_context(_STYLE):
-        height = 0.35 + 0.13 * _wrapped(stamp).count("\n") + 0.13 * bool(stamp) + row_height_in * n_rows
+def panel_grid(n_rows: int, n_cols: int = 1, *, row_height_in: float = 1.05, sharex: bool | str = "col",
+               sharey: bool | str = False, stamp: str = "") -> tuple[Figure, np.ndarray]:
+    """A figure of ``n_rows`` x ``n_cols`` panels one column wide, heights in [in], in the house style."""
+    with plt.rc_context(STYLE):
+        height = 0.35 + 0.13 * wrapped(stamp).count("\n") + 0.13 * bool(stamp) + row_height_in * n_rows
         fig, axes = plt.subplots(n_rows, n_cols, figsize=(COLUMN_WIDTH_IN, height), sharex=sharex, sharey=sharey,
                                  squeeze=False, layout="constrained")
     return fig, axes
 
 
-def _row_panels(titles: Sequence[str], *, sharey: str = "col", panel_height_in: float = 0.78,
+def row_panels(titles: Sequence[str], *, sharey: str = "col", panel_height_in: float = 0.78,
                 column_titles: Sequence[str] = (), stamp: str = "") -> tuple[Figure, np.ndarray]:
     """One row of two panels per run with the run's label above its row (a fixed layout, fast to draw).
 
@@ -81,14 +82,14 @@ def _row_panels(titles: Sequence[str], *, sharey: str = "col", panel_height_in: 
     """
     n = len(titles)
     width = COLUMN_WIDTH_IN
-    stamp = _wrapped(stamp)
+    stamp = wrapped(stamp)
     stamp_h = 0.13 * (stamp.count("\n") + 1) if stamp else 0.0
     legend_h, title_h, gap_h, bottom_h = 0.28 + stamp_h + (0.16 if column_titles else 0.0), 0.2, 0.12, 0.42
     left_w, right_w = 0.48, 0.06
     middle_w = 0.16 if sharey == "all" else 0.5
     height = legend_h + n * (title_h + panel_height_in) + (n - 1) * gap_h + bottom_h
     panel_w = (width - left_w - right_w - middle_w) / 2
-    with plt.rc_context(_STYLE):
+    with plt.rc_context(STYLE):
         fig = plt.figure(figsize=(width, height))
         axes = np.empty((n, 2), dtype=object)
         for row, title in enumerate(titles):
@@ -125,7 +126,7 @@ _LEGEND_ROW_CHARS = 66
 _LEGEND_ENTRY_CHARS = 6
 
 
-def _top_legend(fig: Figure, handles: list, labels: list[str], *, fixed_layout: bool = False,
+def top_legend(fig: Figure, handles: list, labels: list[str], *, fixed_layout: bool = False,
                 below_stamp: str = "", title: str = "") -> None:
     """A legend above the panels (inside the figure's top margin for fixed layouts).
 
@@ -137,40 +138,41 @@ def _top_legend(fig: Figure, handles: list, labels: list[str], *, fixed_layout: 
     ncol = len(labels) if text <= _LEGEND_ROW_CHARS else max(1, min(math.ceil(len(labels) / 2),
                                                                       _LEGEND_ROW_CHARS // widest))
     if fixed_layout:
-        lines = _wrapped(below_stamp).count("\n") + 1 if below_stamp else 0
-        top = 1.0 - 0.13 * lines / fig.get_figheight()  # under `_row_panels`' stamp lines
+        lines = wrapped(below_stamp).count("\n") + 1 if below_stamp else 0
+        top = 1.0 - 0.13 * lines / fig.get_figheight()  # under `row_panels`' stamp lines
         fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, top), ncol=ncol)
     else:  # the stamp as the legend's title: a suptitle would collide with an "outside" legend
-        fig.legend(handles, labels, loc="outside upper center", ncol=ncol, title=_wrapped(title) or None,
+        fig.legend(handles, labels, loc="outside upper center", ncol=ncol, title=wrapped(title) or None,
                    title_fontsize=7)
 
 
-def _two_titles(ax: plt.Axes, left: str, right: str) -> None:
+def two_titles(ax: plt.Axes, left: str, right: str) -> None:
     """``left`` at the left and ``right`` at the right of the panel's top, on two lines if they would meet."""
     plain = re.sub(r"\$[^$]*\$", "xxxxxx", right)
     if len(left) + len(plain) > 46:
         ax.set_title(f"{left}\n{right}", loc="left", fontsize=8, pad=2)
     else:
-        _title(ax, left)
+        set_panel_title(ax, left)
         ax.set_title(right, loc="right", fontsize=7, pad=2)
 
 
-def _styled(func: Callable[..., Figure]) -> Callable[..., Figure]:
+def styled(func: Callable[..., Figure]) -> Callable[..., Figure]:
     """Build the figure under the report's rc style (fonts are fixed when artists are made)."""
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Figure:
-        with plt.rc_context(_STYLE):
+        with plt.rc_context(STYLE):
             return func(*args, **kwargs)
 
     return wrapper
 
 
-def _title(ax: plt.Axes, text: str) -> None:
+def set_panel_title(ax: plt.Axes, text: str) -> None:
+    """A panel's title, left-aligned and small."""
     ax.set_title(text, loc="left", fontsize=8, pad=2)
 
 
-def _shade_stops(ax: plt.Axes, s: pd.DataFrame) -> bool:
+def shade_stops(ax: plt.Axes, s: pd.DataFrame) -> bool:
     """Grey bands (one collection) where the sync policy held either robot; whether there were any."""
     cols = [f"{r}_stopped" for r in ROBOTS if f"{r}_stopped" in s.columns]
     if not cols:
@@ -179,12 +181,12 @@ def _shade_stops(ax: plt.Axes, s: pd.DataFrame) -> bool:
     if not held.any():
         return False
     t = s["time_s"].to_numpy(dtype=float)
-    ax.fill_between(t, 0.0, 1.0, where=held, step="post", color=_STOP_GREY, lw=0, zorder=0,
+    ax.fill_between(t, 0.0, 1.0, where=held, step="post", color=STOP_GREY, lw=0, zorder=0,
                     transform=ax.get_xaxis_transform())
     return True
 
 
-def _leader(s: pd.DataFrame) -> str:
+def leading_robot(s: pd.DataFrame) -> str:
     """The robot that led most of the run."""
     shares = {r: float(s[f"{r}_is_leader"].fillna(False).astype(bool).mean())
               for r in ROBOTS if f"{r}_is_leader" in s.columns}
@@ -193,17 +195,19 @@ def _leader(s: pd.DataFrame) -> str:
     return max(shares, key=shares.__getitem__)
 
 
-def _robot_legend(fig: Figure, *, title: str = "") -> None:
-    _top_legend(fig, [Line2D([], [], color=ROBOT_COLOURS[r]) for r in ROBOTS], list(ROBOTS), title=title)
+def robot_legend(fig: Figure, *, title: str = "") -> None:
+    """The legend of the two robots' colours above the panels."""
+    top_legend(fig, [Line2D([], [], color=ROBOT_COLOURS[r]) for r in ROBOTS], list(ROBOTS), title=title)
 
 
-def _mm(value_m: float) -> str:
+def mm_text(value_m: float) -> str:
+    """A length in [m] as text in millimetres, with a precision that suits its size."""
     mm = 1e3 * value_m
     if mm != 0 and abs(mm) < 1e-2:
         return f"{mm:.1e} mm"
     return f"{mm:.{0 if abs(mm) >= 100 else 1 if abs(mm) >= 10 else 2}f} mm"
 
-def _wrapped(text: str, width: int = 62) -> str:
+def wrapped(text: str, width: int = 62) -> str:
     """``text`` broken after commas into lines of at most about ``width`` characters."""
     lines, line = [], ""
     for part in text.split(", "):

@@ -21,24 +21,24 @@ from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import LogLocator, MaxNLocator  # noqa: E402
 
 from bench.report.figure_style import (  # noqa: E402
-    _STOP_GREY,
-    _STYLE,
     COLUMN_WIDTH_IN,
     JOINT_COLOURS,
     ROBOT_COLOURS,
     ROBOTS,
-    _leader,
-    _mm,
-    _panels,
-    _robot_legend,
-    _row_panels,
-    _shade_stops,
-    _styled,
-    _title,
-    _top_legend,
-    _two_titles,
+    STOP_GREY,
+    STYLE,
     group_colours,
+    leading_robot,
+    mm_text,
+    panel_grid,
+    robot_legend,
+    row_panels,
     save_figure,
+    set_panel_title,
+    shade_stops,
+    styled,
+    top_legend,
+    two_titles,
 )
 from bench.report.figure_style import METHOD_COLOURS as METHOD_COLOURS  # noqa: E402
 from bench.report.path_figures import paths_figure  # noqa: E402
@@ -56,7 +56,7 @@ __all__ = [
 ]
 
 
-@_styled
+@styled
 def load_length_figure(runs: Sequence[RunData], rod_length_m: float, colours: dict[str, str] | None = None,
                        stamp: str = "") -> Figure:
     """Fig. 6: the distance l(t) between the end effectors of each run against the rod's length.
@@ -65,35 +65,35 @@ def load_length_figure(runs: Sequence[RunData], rod_length_m: float, colours: di
     panel states its own max |l - l0|. Each run is drawn in its colour (`group_colours`).
     """
     colours = colours or group_colours([r.label for r in runs])
-    fig, axes = _panels(len(runs), sharey=True, stamp=stamp)
+    fig, axes = panel_grid(len(runs), sharey=True, stamp=stamp)
     devs = [float(np.nanmax(np.abs(r.series["load_length_m"] - rod_length_m))) for r in runs]
     half = max(1.2 * max(devs, default=0.0), 5e-4)
     any_stop = False
     for ax, run, dev in zip(axes[:, 0], runs, devs, strict=True):
         s = run.series
-        any_stop |= _shade_stops(ax, s)
+        any_stop |= shade_stops(ax, s)
         ax.axhline(rod_length_m, color="k", ls="--", lw=0.8)
         ax.plot(s["time_s"], s["load_length_m"], color=colours.get(run.label, "0.3"))
         ax.set_ylim(rod_length_m - half, rod_length_m + half)
         ax.set_ylabel("$l$ [m]")
-        _two_titles(ax, run.label + ("" if run.success else " (failed)"), f"max $|l - l_0|$ = {_mm(dev)}")
+        two_titles(ax, run.label + ("" if run.success else " (failed)"), f"max $|l - l_0|$ = {mm_text(dev)}")
     handles = [Line2D([], [], color=colours.get(r.label, "0.3")) for r in runs]
     labels = [f"$l(t)$, {r.label}" for r in runs] if len(runs) <= 3 else ["$l(t)$ (panel title: which run)"]
     handles = handles[: len(labels)] if len(runs) <= 3 else [Line2D([], [], color="0.3")]
     handles.append(Line2D([], [], color="k", ls="--", lw=0.8))
     labels.append(f"rod length $l_0$ = {rod_length_m:.2f} m")
     if any_stop:
-        handles.append(Patch(color=_STOP_GREY))
+        handles.append(Patch(color=STOP_GREY))
         labels.append("sync stop")
-    _top_legend(fig, handles, labels, title=stamp)
+    top_legend(fig, handles, labels, title=stamp)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
 
 
-@_styled
+@styled
 def tracking_error_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
     """Fig. 7: end-effector tracking error of both robots [mm] for each run (robot1 drawn on top)."""
-    fig, axes = _panels(len(runs), sharey=True, stamp=stamp)
+    fig, axes = panel_grid(len(runs), sharey=True, stamp=stamp)
     top = 0.0
     for ax, run in zip(axes[:, 0], runs, strict=True):
         s = run.series
@@ -102,22 +102,23 @@ def tracking_error_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
             top = max(top, float(np.nanmax(error_mm)) if len(error_mm) else 0.0)
             ax.plot(s["time_s"], error_mm, color=ROBOT_COLOURS[robot], lw=lw)
         ax.set_ylabel("error [mm]")
-        leader = _leader(s)
-        _title(ax, f"{run.label}: " + ("no roles (robot1, robot2)" if leader == "none" else f"leader {leader}"))
+        leader = leading_robot(s)
+        roles = "no roles (robot1, robot2)" if leader == "none" else f"leader {leader}"
+        set_panel_title(ax, f"{run.label}: {roles}")
     top = top if top > 0 else 1.0
     axes[0, 0].set_ylim(-0.03 * top, 1.05 * top)  # a zero error (an exact leader) stays visible above the axis
-    _robot_legend(fig, title=stamp)
+    robot_legend(fig, title=stamp)
     axes[-1, 0].set_xlabel("time [s]")
     return fig
 
 
-@_styled
+@styled
 def velocity_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
     """Figs. 8 and 9: linear velocity v (left) and angular velocity ω (right) of both robots.
 
     Solid: commanded; dotted: measured (where the time series has it, ``robot1_v_mps``).
     """
-    fig, axes = _row_panels([r.label for r in runs], sharey="col", stamp=stamp)
+    fig, axes = row_panels([r.label for r in runs], sharey="col", stamp=stamp)
     measured = False
     for row, run in enumerate(runs):
         s = run.series
@@ -136,17 +137,17 @@ def velocity_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
     if measured:
         handles += [Line2D([], [], color=ROBOT_COLOURS[r], ls=":") for r in ROBOTS]
         labels += [f"{r} measured" for r in ROBOTS]
-    _top_legend(fig, handles, labels, fixed_layout=True, below_stamp=stamp)
+    top_legend(fig, handles, labels, fixed_layout=True, below_stamp=stamp)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
         ax.xaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     return fig
 
 
-@_styled
+@styled
 def joint_angle_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
     """Fig. 10: the four joint angles of robot1 (left column) and robot2 (right column)."""
-    fig, axes = _row_panels([r.label for r in runs], sharey="all", column_titles=ROBOTS, stamp=stamp)
+    fig, axes = row_panels([r.label for r in runs], sharey="all", column_titles=ROBOTS, stamp=stamp)
     for row, run in enumerate(runs):
         s = run.series
         for col, robot in enumerate(ROBOTS):
@@ -157,13 +158,13 @@ def joint_angle_figure(runs: Sequence[RunData], stamp: str = "") -> Figure:
                     ax.plot(s["time_s"], s[name], color=JOINT_COLOURS[j], label=rf"$\beta_{j + 1}$")
         axes[row, 0].set_ylabel(r"$\beta$ [rad]")
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    _top_legend(fig, handles, labels, fixed_layout=True, below_stamp=stamp)
+    top_legend(fig, handles, labels, fixed_layout=True, below_stamp=stamp)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     return fig
 
 
-@_styled
+@styled
 def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]],
                            colours: dict[str, str] | None = None) -> Figure:
     """Distribution over seeds of the max and RMS load-length error [mm] of each group.
@@ -173,7 +174,7 @@ def load_length_box_figure(groups: Sequence[tuple[str, np.ndarray, np.ndarray]],
         colours: Colour per label (`group_colours`); by the groups' order when ``None``.
     """
     colours = colours or group_colours([g[0] for g in groups])
-    with plt.rc_context(_STYLE):
+    with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, 2, figsize=(COLUMN_WIDTH_IN, 0.9 + 0.28 * max(len(groups), 3)),
                                  layout="constrained", sharey=True)
     labels = [g[0] for g in groups]

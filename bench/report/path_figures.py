@@ -16,21 +16,21 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
 from bench.report.figure_style import (  # noqa: E402
-    _STYLE,
     COLUMN_WIDTH_IN,
     ROBOT_COLOURS,
     ROBOTS,
-    _mm,
-    _styled,
-    _title,
-    _wrapped,
+    STYLE,
+    mm_text,
+    set_panel_title,
+    styled,
+    wrapped,
 )
 from bench.report.run_data import RunData  # noqa: E402
 
 __all__ = ["paths_figure"]
 
 
-@_styled
+@styled
 def paths_figure(runs: Sequence[RunData], world: dict | None, colours: dict[str, str] | None = None,
                  stamp: str = "") -> Figure:
     """Top view, one panel per run: obstacles, desired trajectories, both end effectors' measured paths.
@@ -44,7 +44,7 @@ def paths_figure(runs: Sequence[RunData], world: dict | None, colours: dict[str,
     """
     del colours
     n = len(runs)
-    with plt.rc_context(_STYLE):
+    with plt.rc_context(STYLE):
         fig, axes = plt.subplots(n, 2, figsize=(COLUMN_WIDTH_IN, 1.4 + 1.75 * n), squeeze=False,
                                  layout="constrained", gridspec_kw={"width_ratios": (2.1, 1.0)})
     offsets = []
@@ -60,7 +60,7 @@ def paths_figure(runs: Sequence[RunData], world: dict | None, colours: dict[str,
                     color=ROBOT_COLOURS[robot], mec="k", mew=0.4, ms=3.5, ls="none", zorder=6)
             offsets.append(math.hypot(s[f"{robot}_x_true_m"].iloc[0] - s[f"{robot}_ee_x_m"].iloc[0],
                                       s[f"{robot}_y_true_m"].iloc[0] - s[f"{robot}_ee_y_m"].iloc[0]))
-        _title(ax, f"{run.label}" + ("" if run.success else " (failed)"))
+        set_panel_title(ax, f"{run.label}" + ("" if run.success else " (failed)"))
         _zoom(ax, zoom, run, w)
         ax.set_aspect("equal", adjustable="box")
         ax.set_ylabel("$y$ [m]")
@@ -78,7 +78,7 @@ def paths_figure(runs: Sequence[RunData], world: dict | None, colours: dict[str,
               "base end"]
     fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=6)
     if stamp:
-        fig.suptitle(_wrapped(stamp), fontsize=7)
+        fig.suptitle(wrapped(stamp), fontsize=7)
     return fig
 
 
@@ -123,5 +123,5 @@ def _zoom(ax: plt.Axes, inset: plt.Axes, run: RunData, world: dict | None) -> No
     inset.set_ylim(cy - half, cy + half)
     inset.set_aspect("equal", adjustable="box")
     inset.tick_params(labelsize=5.5, length=1.5, pad=1)
-    inset.set_title(f"largest error:\n{robot}, {_mm(error)}", fontsize=6, pad=2)
+    inset.set_title(f"largest error:\n{robot}, {mm_text(error)}", fontsize=6, pad=2)
     ax.add_patch(plt.Rectangle((cx - half, cy - half), 2 * half, 2 * half, fill=False, ec="r", lw=0.6, zorder=7))

@@ -11,15 +11,15 @@ import pandas as pd
 from bench.report import figures, paired_comparison
 from bench.report.report_groups import (
     MAX_FIGURE_GROUPS,
-    _box_groups,
-    _config_difference,
-    _failure_note,
-    _figure_runs,
-    _label,
-    _rod_length,
-    _stamp,
+    config_difference,
+    error_box_groups,
+    failure_note,
+    figure_runs,
+    figure_stamp,
+    group_label,
+    rod_length,
 )
-from bench.report.report_markdown import _caption, _markdown
+from bench.report.report_markdown import markdown, table_caption
 from bench.report.run_data import log_cut_note, resolve_run_dir
 from bench.report.tables import (
     failures,
@@ -128,12 +128,12 @@ def build_report(
     mixed = pooled_groups(table, columns)
     if mixed and not pool:
         key, _ = mixed[0]
-        differ = _config_difference(table, columns, key, base)
-        raise ResultsError(source, f"{_label(key, columns)}: its trials differ in more than the seed ({differ}); "
+        differ = config_difference(table, columns, key, base)
+        raise ResultsError(source, f"{group_label(key, columns)}: its trials differ in more than the seed ({differ}); "
                                    "a report pools seeds only: report each configuration apart, or pass --pool")
     for key, digests in mixed:
-        notes.append(f"{_label(key, columns)}: pools {len(digests)} configurations (--pool): "
-                     f"{_config_difference(table, columns, key, base)}")
+        notes.append(f"{group_label(key, columns)}: pools {len(digests)} configurations (--pool): "
+                     f"{config_difference(table, columns, key, base)}")
     chosen_reference, comparison = _comparison(table, columns, reference, notes, source)
     out = Path(out_dir) if out_dir is not None else base / "report"
     out.mkdir(parents=True, exist_ok=True)
@@ -142,17 +142,18 @@ def build_report(
     report.summary = summary
     failed = failures(table, columns)
     report.failed = len(failed)
-    failed["note"] = [_failure_note(row, base) for _, row in failed.iterrows()]
+    failed["note"] = [failure_note(row, base) for _, row in failed.iterrows()]
     for _, row in failed[failed["note"] != ""].iterrows():
         report.notes.append(f"{row.get('run_subdir') or row.get('run_dir')}: {row['failure']}; {row['note']}")
 
-    colours = figures.group_colours([_label(k, columns) for k in group_keys(table, columns)])  # one map: all figures
-    runs, chosen = _figure_runs(table, columns, base, seed, report.notes)
+    # one colour map for all figures
+    colours = figures.group_colours([group_label(k, columns) for k in group_keys(table, columns)])
+    runs, chosen = figure_runs(table, columns, base, seed, report.notes)
     report.seed_shown = chosen if runs else None
     if runs:
-        rod = _rod_length(runs[0])
+        rod = rod_length(runs[0])
         world = next((r.world for r in runs if r.world is not None), None)
-        stamp = _stamp(table, columns, chosen)
+        stamp = figure_stamp(table, columns, chosen)
         report.stamp = stamp
         report.files += figures.save_figure(figures.load_length_figure(runs, rod, colours, stamp), out,
                                             "fig_load_length", formats)
@@ -162,9 +163,9 @@ def build_report(
         report.files += figures.save_figure(figures.joint_angle_figure(runs, stamp), out, "fig_joint_angles", formats)
         report.files += figures.save_figure(figures.paths_figure(runs, world, colours, stamp), out, "fig_paths_top",
                                             formats)
-    box_groups = _box_groups(table, columns, include_failed)
+    box_groups = error_box_groups(table, columns, include_failed)
     shown = {g[0] for g in box_groups}
-    for label in (_label(k, columns) for k in group_keys(table, columns)):
+    for label in (group_label(k, columns) for k in group_keys(table, columns)):
         if label not in shown:
             report.notes.append(f"fig_load_length_box: {label} has no successful trial to show (--include-failed)")
     if box_groups:
@@ -175,9 +176,9 @@ def build_report(
     table.to_csv(table_csv, index=False)  # the per-trial table, so that the report directory stands alone
     table.to_parquet(table_parquet, index=False)
     md = out / "results.md"
-    md.write_text(_markdown(table, columns, summary, failed, report, include_failed, base))
+    md.write_text(markdown(table, columns, summary, failed, report, include_failed, base))
     tex = out / "results.tex"
-    tex.write_text(to_latex(summary, columns, caption=_caption(include_failed, table)))
+    tex.write_text(to_latex(summary, columns, caption=table_caption(include_failed, table)))
     written = [md, tex]
     paired_tex = out / "comparison.tex"
     if report.comparison is not None and not report.comparison.empty and report.reference is not None:

@@ -15,7 +15,7 @@ from bench.report.tables import group_keys, method_label, rows_of, success_mask
 MAX_FIGURE_GROUPS = 6
 
 
-def _config_difference(table: pd.DataFrame, columns: Sequence[str], key: tuple, base: Path) -> str:
+def config_difference(table: pd.DataFrame, columns: Sequence[str], key: tuple, base: Path) -> str:
     """Which keys the configs of one group's trials differ in, from two run directories' ``.hydra/config.yaml``."""
     rows = rows_of(table, dict(zip(columns, key, strict=True)))
     firsts = rows.drop_duplicates("config_digest")
@@ -49,7 +49,8 @@ def _differing_keys(a: object, b: object, prefix: str = "") -> list[str]:
     return [] if a == b else [prefix.rstrip(".")]
 
 
-def _label(key: tuple, columns: Sequence[str]) -> str:
+def group_label(key: tuple, columns: Sequence[str]) -> str:
+    """A group's label: the method's display name and every other column as ``key=value``."""
     parts = []
     for column, value in zip(columns, key, strict=True):
         parts.append(method_label(value) if column == "method" else f"{column}={value}")
@@ -60,14 +61,16 @@ def _rows_of(table: pd.DataFrame, columns: Sequence[str], key: tuple) -> pd.Data
     return rows_of(table, dict(zip(columns, key, strict=True)))
 
 
-def _seed_values(rows: pd.DataFrame) -> list[int]:
+def seed_values(rows: pd.DataFrame) -> list[int]:
+    """The distinct seeds of ``rows``, sorted."""
     if "seed" not in rows.columns:
         return []
     return sorted({int(s) for s in pd.to_numeric(rows["seed"], errors="coerce").dropna()})
 
 
-def _figure_runs(table: pd.DataFrame, columns: Sequence[str], base: Path, seed: int | None,
-                 notes: list[str]) -> tuple[list[RunData], int | None]:
+def figure_runs(table: pd.DataFrame, columns: Sequence[str], base: Path, seed: int | None,
+                notes: list[str]) -> tuple[list[RunData], int | None]:
+    """One run per group for the per-run figures (at the chosen seed) and the seed shown."""
     keys = group_keys(table, columns)
     if len(keys) > MAX_FIGURE_GROUPS:
         notes.append(f"per-run figures show the first {MAX_FIGURE_GROUPS} of {len(keys)} groups")
@@ -81,24 +84,24 @@ def _figure_runs(table: pd.DataFrame, columns: Sequence[str], base: Path, seed: 
         if seed is not None and "seed" in rows.columns:
             rows = rows[pd.to_numeric(rows["seed"], errors="coerce") == seed]
         if rows.empty:
-            notes.append(f"{_label(key, columns)}: no run with seed {seed}")
+            notes.append(f"{group_label(key, columns)}: no run with seed {seed}")
             continue
         rows = rows.assign(_ok=ok.loc[rows.index]).sort_values("_ok", ascending=False, kind="stable")
         row = rows.iloc[0]
         run_dir = resolve_run_dir(row, base)
         if run_dir is None:
-            notes.append(f"{_label(key, columns)}: run directory not found, no time series")
+            notes.append(f"{group_label(key, columns)}: run directory not found, no time series")
             continue
-        run = load_run(run_dir, label=_label(key, columns), key=key, seed=seed, success=bool(row["_ok"]))
+        run = load_run(run_dir, label=group_label(key, columns), key=key, seed=seed, success=bool(row["_ok"]))
         if run is None:
-            notes.append(f"{_label(key, columns)}: {run_dir} has no timeseries.parquet")
+            notes.append(f"{group_label(key, columns)}: {run_dir} has no timeseries.parquet")
             continue
         runs.append(run)
     return runs, seed
 
 
 def _default_seed(table: pd.DataFrame, columns: Sequence[str], keys: list[tuple], ok: pd.Series) -> int | None:
-    seeds = _seed_values(table)
+    seeds = seed_values(table)
     if not seeds:
         return None
     for s in seeds:
@@ -110,15 +113,17 @@ def _default_seed(table: pd.DataFrame, columns: Sequence[str], keys: list[tuple]
     return seeds[0]
 
 
-def _rod_length(run: RunData) -> float:
+def rod_length(run: RunData) -> float:
+    """The rod's length in [m] from a run's time series (0.65 m if it is not recorded)."""
     s = run.series
     if "load_length_error_m" in s.columns:
         return float(np.nanmedian(s["load_length_m"] - s["load_length_error_m"]))
     return 0.65
 
 
-def _box_groups(table: pd.DataFrame, columns: Sequence[str],
-                include_failed: bool) -> list[tuple[str, np.ndarray, np.ndarray]]:
+def error_box_groups(table: pd.DataFrame, columns: Sequence[str],
+                     include_failed: bool) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Per group: its label and the max and RMS load-length errors [m] of its trials."""
     if "load_length_error_max_m" not in table.columns or "load_length_error_rms_m" not in table.columns:
         return []
     ok = success_mask(table)
@@ -129,11 +134,12 @@ def _box_groups(table: pd.DataFrame, columns: Sequence[str],
         max_e = pd.to_numeric(rows["load_length_error_max_m"], errors="coerce").dropna().to_numpy()
         rms_e = pd.to_numeric(rows["load_length_error_rms_m"], errors="coerce").dropna().to_numpy()
         if len(max_e):
-            groups.append((_label(key, columns), max_e, rms_e))
+            groups.append((group_label(key, columns), max_e, rms_e))
     return groups
 
 
-def _failure_note(row: pd.Series, base: Path) -> str:
+def failure_note(row: pd.Series, base: Path) -> str:
+    """For an incomplete trial, what its run directory's log says about where it was cut; else empty."""
     reason = str(row.get("failure", ""))
     if not reason.startswith("incomplete"):
         return ""
@@ -143,12 +149,11 @@ def _failure_note(row: pd.Series, base: Path) -> str:
     return log_cut_note(run_dir) or ""
 
 
-
 #: Fixed choices a figure's title names (the conditions of the runs it shows).
 _STAMP_KEYS = ("sim", "scenario", "planner", "conditions", "reference")
 
 
-def _stamp(table: pd.DataFrame, columns: Sequence[str], seed: int | None) -> str:
+def figure_stamp(table: pd.DataFrame, columns: Sequence[str], seed: int | None) -> str:
     """The per-run figures' title: the seed shown and the conditions common to every group."""
     parts = [f"seed {seed}"] if seed is not None else []
     for key in _STAMP_KEYS:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import pandas as pd
 
 from bench.report import paired_comparison
-from bench.report.report_groups import _seed_values
+from bench.report.report_groups import seed_values
 from bench.report.tables import METRICS, is_missing, method_label, to_markdown
 from bench.results_table import CHOICE_GROUPS
 
@@ -17,9 +17,10 @@ if TYPE_CHECKING:
     from bench.report.report_builder import Report
 
 
-def _caption(include_failed: bool, table: pd.DataFrame) -> str:
+def table_caption(include_failed: bool, table: pd.DataFrame) -> str:
+    """The results table's caption: what is averaged over which trials."""
     sample = "all trials" if include_failed else "successful trials"
-    seeds = _seed_values(table)
+    seeds = seed_values(table)
     seed_text = f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}" if seeds else "the trials"
     return (f"Mean and standard deviation over {seed_text} ({sample}) of the maximum and RMS load-length "
             "error, the RMS end-effector tracking error of leader and follower, the time to goal, the number "
@@ -36,9 +37,10 @@ def _fixed_choices(table: pd.DataFrame, columns: Sequence[str]) -> str:
     return ", ".join(fixed) if fixed else "none recorded"
 
 
-def _markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame, failed: pd.DataFrame,
-              report: Report, include_failed: bool, base: Path) -> str:
-    seeds = _seed_values(table)
+def markdown(table: pd.DataFrame, columns: Sequence[str], summary: pd.DataFrame, failed: pd.DataFrame,
+             report: Report, include_failed: bool, base: Path) -> str:
+    """The report's Markdown: the trials, the table, the figures, the notes."""
+    seeds = seed_values(table)
     lines = [
         f"# Results of `{base.name or base}`",
         "",
