@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from methods.robot_state import Pose2D, wrap_angle
@@ -43,3 +45,13 @@ def integrate_unicycle_batch(
     chord = np.where(straight, distance, distance * np.sin(safe_half) / safe_half)
     heading = np.asarray(theta, dtype=float) + half
     return x + chord * np.cos(heading), y + chord * np.sin(heading), theta + dtheta
+
+
+def unicycle_arc(x: float, y: float, theta: float, v: float, omega: float, dt_s: float) -> tuple[float, float, float]:
+    """`integrate_unicycle_batch` for one pose, in scalars [m, rad] (the predictor's; a test holds them equal)."""
+    dtheta = omega * dt_s
+    distance = v * dt_s
+    half = 0.5 * dtheta
+    chord = distance if abs(dtheta) < STRAIGHT_LINE_THRESHOLD_RAD else distance * math.sin(half) / half
+    heading = theta + half
+    return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + dtheta

@@ -10,7 +10,6 @@ so none is penalised for a latency it could have known. ``d = 0`` returns the re
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from collections.abc import Sequence
 
@@ -18,7 +17,7 @@ import numpy as np
 
 from methods.drive_model import mean_rate_limited
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult, wrap_angle
-from methods.unicycle import STRAIGHT_LINE_THRESHOLD_RAD
+from methods.unicycle import unicycle_arc
 
 
 class DelayCompensation:
@@ -67,23 +66,13 @@ class DelayCompensation:
                 else:  # the mean of the ramp over the period, as DriveModel.predict takes it
                     v_mean = mean_rate_limited(vel[0], cmd[0], self.drive_accel[0], self.dt_s)
                     w_mean = mean_rate_limited(vel[1], cmd[1], self.drive_accel[1], self.dt_s)
-                x, y, theta = _arc(x, y, theta, v_mean, w_mean, self.dt_s)
+                x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, self.dt_s)
                 vel = _velocity_after(vel, cmd, self.dt_s, self.drive_accel)
                 step = np.asarray(commands[a].joints, dtype=float) - q
                 q = q + np.minimum(np.maximum(step, -self.joint_step_rad), self.joint_step_rad)
             robots.append(RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, q, state.ee_position, *vel))
         ahead_s = reading.time_s + self.steps * self.dt_s
         return StepResult(ahead_s, (robots[0], robots[1]), reading.signals, reading.failure)
-
-
-def _arc(x: float, y: float, theta: float, v: float, omega: float, dt_s: float) -> tuple[float, float, float]:
-    """`methods.unicycle.integrate_unicycle_batch` for one pose, in scalars (a test holds them equal)."""
-    dtheta = omega * dt_s
-    distance = v * dt_s
-    half = 0.5 * dtheta
-    chord = distance if abs(dtheta) < STRAIGHT_LINE_THRESHOLD_RAD else distance * math.sin(half) / half
-    heading = theta + half
-    return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + dtheta
 
 
 def _velocity_after(

@@ -32,14 +32,13 @@ def test_a_negative_delay_is_refused():
 
 def test_delay_compensation_carries_the_reading_through_the_pending_commands():
     from methods.conditions import DelayCompensation
-    from methods.conditions.delay_compensation import _arc
     from methods.drive_model import DriveModel
     from methods.robot_state import Pose2D, RobotState, StepResult
-    from methods.unicycle import integrate_unicycle
+    from methods.unicycle import integrate_unicycle, unicycle_arc
 
     for v, w in ((0.2, 0.0), (0.2, 1.3), (-0.1, -0.7), (0.0, 1.0)):
         ref = integrate_unicycle(Pose2D(0.3, -0.2, 2.9), v, w, 0.08)
-        x, y, th = _arc(0.3, -0.2, 2.9, v, w, 0.08)
+        x, y, th = unicycle_arc(0.3, -0.2, 2.9, v, w, 0.08)
         assert abs(x - ref.x) < 1e-15 and abs(y - ref.y) < 1e-15
     comp = DelayCompensation(2, 0.08, (1.0, 4.0), np.full(4, 0.32))
     comp.reset(_cmd(0.0))
