@@ -124,7 +124,8 @@ def account_for_interrupted_runs(sweep_dir: Path, reason: str, *, settle_s: floa
     """
     import time
 
-    from bench.results_table import append_trial_row, trial_row_from_run_dir
+    from bench.results_table import append_trial_row
+    from bench.run_dir_row import trial_row_from_run_dir
 
     def unrecorded() -> list[Path]:
         return [d for d in sorted(Path(sweep_dir).iterdir())

@@ -12,8 +12,8 @@ from bench.results_table import (
     append_trial_row,
     gather_results,
     load_results,
-    trial_row_from_run_dir,
 )
+from bench.run_dir_row import trial_row_from_run_dir
 
 if str(Path(__file__).parent) not in sys.path:  # the synthetic-trial helper sits next to this file
     sys.path.insert(0, str(Path(__file__).parent))
