@@ -99,15 +99,20 @@ def append_trial_row(sweep_dir: Path, row: Mapping[str, Any], *, gather: bool = 
     clean = {str(k): cell_value(v) for k, v in row.items()}
     run_dir = clean.get("run_dir")
     if isinstance(run_dir, str) and run_dir:
-        try:
-            clean["run_subdir"] = Path(run_dir).resolve().relative_to(sweep_dir.resolve()).as_posix()
-        except ValueError:
-            pass
+        clean |= run_subdir(Path(run_dir), sweep_dir)
     path = rows_dir / f"{_row_key(clean)}.json"
     _atomic_write_bytes(path, json.dumps(clean, indent=1, allow_nan=False).encode())
     if gather:
         gather_results(sweep_dir)
     return path
+
+
+def run_subdir(run_dir: Path, sweep_dir: Path) -> dict[str, str]:
+    """``{"run_subdir": ...}``: ``run_dir`` relative to ``sweep_dir``; empty when it is not below it."""
+    try:
+        return {"run_subdir": run_dir.resolve().relative_to(sweep_dir.resolve()).as_posix()}
+    except ValueError:
+        return {}
 
 
 def gather_results(sweep_dir: Path) -> pd.DataFrame:
@@ -217,16 +222,23 @@ def _locked(lock_path: Path) -> Iterator[None]:
             fcntl.flock(lock.fileno(), fcntl.LOCK_UN)
 
 
+def read_json_object(path: Path, what: str) -> dict[str, Any]:
+    """The JSON object in ``path`` (``what`` it holds names it in errors: ``row file``, ``metrics``).
+
+    Raises:
+        ResultsError: The file is truncated, corrupt, or holds something else than one object.
+    """
+    try:
+        value = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ResultsError(path, f"truncated or corrupt JSON {what} ({exc})") from exc
+    if not isinstance(value, dict):
+        raise ResultsError(path, f"must hold one JSON object ({what})")
+    return value
+
+
 def _read_rows(rows_dir: Path) -> pd.DataFrame:
-    rows = []
-    for path in sorted(rows_dir.glob("*.json")):
-        try:
-            row = json.loads(path.read_text())
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise ResultsError(path, f"truncated or corrupt row file ({exc})") from exc
-        if not isinstance(row, dict):
-            raise ResultsError(path, "a row file must hold one JSON object")
-        rows.append(row)
+    rows = [read_json_object(path, "row file") for path in sorted(rows_dir.glob("*.json"))]
     return _order_columns(_normalise(pd.DataFrame(rows)))
 
 

@@ -6,7 +6,6 @@ folder copied in, a trial stopped before it wrote its row).
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 from typing import Any
@@ -14,7 +13,15 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from bench.results_table import CHOICE_GROUPS, ROWS_DIR, SWEPT_KEYS, ResultsError, cell_value
+from bench.results_table import (
+    CHOICE_GROUPS,
+    ROWS_DIR,
+    SWEPT_KEYS,
+    ResultsError,
+    cell_value,
+    read_json_object,
+    run_subdir,
+)
 
 __all__ = ["known_run_dirs", "run_dirs", "trial_row_from_run_dir"]
 
@@ -55,22 +62,14 @@ def trial_row_from_run_dir(run_dir: Path, *, sweep_dir: Path | None = None) -> d
         row.pop("hardware", None)  # the hardware group only matters to sim=hardware (as in `trial_row`)
     metrics_path = run_dir / "metrics.json"
     if metrics_path.is_file():
-        try:
-            metrics = json.loads(metrics_path.read_text())
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise ResultsError(metrics_path, f"truncated or corrupt JSON ({exc})") from exc
-        if not isinstance(metrics, dict):
-            raise ResultsError(metrics_path, "must hold a JSON object of metrics")
+        metrics = read_json_object(metrics_path, "metrics")
         row.update({str(k): cell_value(v) for k, v in metrics.items()})
     else:
         row["reached_goal"] = False
         row["failure"] = "incomplete: no metrics.json (the trial process ended before the trial finished)"
     row["run_dir"] = str(run_dir.resolve())
     if sweep_dir is not None:
-        try:
-            row["run_subdir"] = run_dir.resolve().relative_to(Path(sweep_dir).resolve()).as_posix()
-        except ValueError:
-            pass
+        row |= run_subdir(run_dir, Path(sweep_dir))
     return row
 
 

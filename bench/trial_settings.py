@@ -2,23 +2,21 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend_protocol import RobotLimits
+from methods.backend_protocol import DriveLimits, RobotLimits
 from methods.errors import ConfigError, check_choice, check_in_range, check_non_negative, check_positive
 from methods.planning.desired_curves import REFERENCES
 
 LEADER_CHOICES = ("robot1", "robot2", "auto")
 LEADER_CRITERIA = ("inside", "outside", "tracking_error")
-#: The robot group's scalar limits, each > 0 and passed to `RobotLimits` as it is.
-_SCALAR_LIMITS = (
-    "max_linear_mps", "max_angular_radps", "max_linear_accel_mps2", "max_angular_accel_radps2", "wheel_radius_m",
-    "wheel_separation_m",
-)
+#: The robot group's scalar limits (the base's, `DriveLimits`), each > 0 and passed to `RobotLimits` as it is.
+_SCALAR_LIMITS = tuple(f.name for f in dataclasses.fields(DriveLimits))
 
 
 @dataclass(frozen=True)
@@ -73,27 +71,17 @@ class TrialSettings:
 
 
 @dataclass(frozen=True)
-class RobotSettings:
+class RobotSettings(DriveLimits):
     """``robot``: one TurtleBot3 Waffle Pi + OpenMANIPULATOR-X (values in ``conf/robot/waffle_pi_omx.yaml``).
 
+    The base's keys are `DriveLimits`'; the arm's joint limits are in units of pi.
+
     Attributes:
-        max_linear_mps: Largest |v| (and rim speed of each wheel) in [m/s].
-        max_angular_radps: Largest |omega| in [rad/s].
-        max_linear_accel_mps2: Largest |dv/dt| in [m/s^2].
-        max_angular_accel_radps2: Largest |domega/dt| in [rad/s^2].
-        wheel_radius_m: Wheel radius in [m].
-        wheel_separation_m: Distance between the wheels in [m].
         joint_lower_pi: (4,) lower joint limits in units of pi [rad].
         joint_upper_pi: (4,) upper joint limits in units of pi [rad].
         joint_velocity_radps: (4,) joint-rate limits in [rad/s].
     """
 
-    max_linear_mps: float
-    max_angular_radps: float
-    max_linear_accel_mps2: float
-    max_angular_accel_radps2: float
-    wheel_radius_m: float
-    wheel_separation_m: float
     joint_lower_pi: Sequence[float]
     joint_upper_pi: Sequence[float]
     joint_velocity_radps: Sequence[float]

@@ -64,19 +64,16 @@ class BackendCapabilities:
 
 
 @dataclass(frozen=True)
-class RobotLimits:
-    """Limits of one TurtleBot3 Waffle Pi + OMX that every backend enforces.
+class DriveLimits:
+    """The mobile base's limits and geometry (what `methods.drive_model.DriveModel` is made of).
 
     Attributes:
-        max_linear_mps: Largest |v| in [m/s].
+        max_linear_mps: Largest |v| (and rim speed of each wheel) in [m/s].
         max_angular_radps: Largest |omega| in [rad/s].
         max_linear_accel_mps2: Largest |dv/dt| in [m/s^2].
         max_angular_accel_radps2: Largest |domega/dt| in [rad/s^2].
         wheel_radius_m: Wheel radius in [m].
         wheel_separation_m: Distance between the wheels in [m].
-        joint_lower_rad: (4,) lower joint limits in [rad].
-        joint_upper_rad: (4,) upper joint limits in [rad].
-        joint_velocity_radps: (4,) joint-rate limits in [rad/s].
     """
 
     max_linear_mps: float
@@ -85,6 +82,18 @@ class RobotLimits:
     max_angular_accel_radps2: float
     wheel_radius_m: float
     wheel_separation_m: float
+
+
+@dataclass(frozen=True)
+class RobotLimits(DriveLimits):
+    """Limits of one TurtleBot3 Waffle Pi + OMX that every backend enforces: the base's, then the arm's.
+
+    Attributes:
+        joint_lower_rad: (4,) lower joint limits in [rad].
+        joint_upper_rad: (4,) upper joint limits in [rad].
+        joint_velocity_radps: (4,) joint-rate limits in [rad/s].
+    """
+
     joint_lower_rad: np.ndarray
     joint_upper_rad: np.ndarray
     joint_velocity_radps: np.ndarray

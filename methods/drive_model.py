@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from methods.backend_protocol import RobotLimits
+from methods.backend_protocol import DriveLimits
 from methods.robot_state import Pose2D
 from methods.unicycle import integrate_unicycle
 
@@ -40,7 +40,7 @@ class DriveModel:
     wheel_separation_m: float
 
     @staticmethod
-    def of(limits: RobotLimits) -> DriveModel:
+    def of(limits: DriveLimits) -> DriveModel:
         """The drive of a robot with ``limits``."""
         return DriveModel(
             limits.max_linear_mps, limits.max_angular_radps, limits.max_linear_accel_mps2,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from methods.errors import check_in_range, check_non_negative, check_positive
 from methods.ik.arm_model import ArmModel
@@ -15,13 +15,26 @@ __all__ = ["ProxsuiteSettings", "SlsqpSettings", "build_ik_solver"]
 
 
 @dataclass(frozen=True)
-class ProxsuiteSettings:
-    """``ik=proxsuite`` (values in ``conf/ik/proxsuite.yaml``; meanings in `ProxsuiteSQP`)."""
+class SolverSettings:
+    """What every ``ik`` choice sets: its iteration budget and the tolerances of `IKTolerances`."""
 
     max_iterations: int
     tolerance_m: float
     load_tolerance_m: float
     pitch_tolerance_rad: float
+
+    #: The largest ``max_iterations`` the solver accepts.
+    MAX_ITERATIONS: ClassVar[int] = 10_000
+
+    def __post_init__(self) -> None:
+        check_in_range("max_iterations", self.max_iterations, 1, self.MAX_ITERATIONS)
+        IKTolerances(self.tolerance_m, self.load_tolerance_m, self.pitch_tolerance_rad)
+
+
+@dataclass(frozen=True)
+class ProxsuiteSettings(SolverSettings):
+    """``ik=proxsuite`` (values in ``conf/ik/proxsuite.yaml``; meanings in `ProxsuiteSQP`)."""
+
     damping: float
     residual_damping: float
     step_tolerance_rad: float
@@ -31,8 +44,7 @@ class ProxsuiteSettings:
     qp_mu_eq: float
 
     def __post_init__(self) -> None:
-        check_in_range("max_iterations", self.max_iterations, 1, 10_000)
-        IKTolerances(self.tolerance_m, self.load_tolerance_m, self.pitch_tolerance_rad)
+        super().__post_init__()
         for key in ("damping", "step_tolerance_rad", "qp_eps_abs", "qp_rho", "qp_mu_eq"):
             check_positive(key, getattr(self, key))
         check_non_negative("residual_damping", self.residual_damping)
@@ -40,18 +52,15 @@ class ProxsuiteSettings:
 
 
 @dataclass(frozen=True)
-class SlsqpSettings:
+class SlsqpSettings(SolverSettings):
     """``ik=slsqp`` (values in ``conf/ik/slsqp.yaml``; meanings in `SlsqpIK`)."""
 
-    max_iterations: int
-    tolerance_m: float
-    load_tolerance_m: float
-    pitch_tolerance_rad: float
     ftol: float
 
+    MAX_ITERATIONS: ClassVar[int] = 100_000
+
     def __post_init__(self) -> None:
-        check_in_range("max_iterations", self.max_iterations, 1, 100_000)
-        IKTolerances(self.tolerance_m, self.load_tolerance_m, self.pitch_tolerance_rad)
+        super().__post_init__()
         check_positive("ftol", self.ftol)
 
 

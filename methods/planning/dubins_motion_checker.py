@@ -21,6 +21,24 @@ _COARSE = 4
 _PROBE_ROUNDS = (np.array([0.5]), np.array([0.25, 0.75]), np.array([0.125, 0.375, 0.625, 0.875]))
 
 
+def path_check_step(footprint: FormationFootprint, radius_m: float, step_m: float) -> float:
+    """The arc length [m] between checked poses of a motion at ``radius_m`` [m], for ``step_m`` [m] of travel.
+
+    Along the path the heading turns by ds / R, moving a point at the lever by lever * ds / R, so a
+    footprint point travels at most ``step_m`` between two checks.
+
+    Raises:
+        ValueError: The footprint's between-checks margin does not hold for this step or radius (it
+            holds for its own ``motion_check_step_m`` and turn radius only).
+    """
+    if step_m > footprint.settings.motion_check_step_m or radius_m < footprint.turn_radius_m - 1e-12:
+        raise ValueError(
+            f"motions checked every {step_m} m at radius {radius_m} m; the footprint keeps its clearance "
+            f"for steps <= {footprint.settings.motion_check_step_m} m, radius >= {footprint.turn_radius_m} m"
+        )
+    return step_m / (1.0 + footprint.lever_m / radius_m)
+
+
 class DubinsMotionChecker:
     """Validity and length of forward Dubins motions of the load centre, many per call.
 
@@ -33,15 +51,9 @@ class DubinsMotionChecker:
     """
 
     def __init__(self, footprint: FormationFootprint, radius_m: float, step_m: float, compiled: bool = True) -> None:
-        if step_m > footprint.settings.motion_check_step_m or radius_m < footprint.turn_radius_m - 1e-12:
-            raise ValueError(
-                f"motions checked every {step_m} m at radius {radius_m} m; the footprint keeps its clearance "
-                f"for steps <= {footprint.settings.motion_check_step_m} m, radius >= {footprint.turn_radius_m} m"
-            )
         self.footprint = footprint
         self.radius_m = radius_m
-        # Along the path the heading turns by ds / R, moving a point at the lever by lever * ds / R.
-        self.path_step_m = step_m / (1.0 + footprint.lever_m / radius_m)
+        self.path_step_m = path_check_step(footprint, radius_m, step_m)
         #: Motions checked so far (for the search figures).
         self.checked = 0
         self.kernel = footprint.kernel() if compiled else None

@@ -16,7 +16,7 @@ from ompl import base as ob
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from methods.planning.dubins_motion_checker import DubinsMotionChecker
+from methods.planning.dubins_motion_checker import DubinsMotionChecker, path_check_step
 from methods.planning.dubins_path import shortest_dubins
 from methods.planning.formation_footprint import FormationFootprint
 
@@ -50,16 +50,9 @@ class DubinsMotionValidator(ob.MotionValidator):
 
     def __init__(self, si: ob.SpaceInformation, footprint: FormationFootprint, radius_m: float, step_m: float):
         super().__init__(si)
-        # the footprint's between-checks margin holds for its own step and turn radius only
-        if step_m > footprint.settings.motion_check_step_m or radius_m < footprint.turn_radius_m - 1e-12:
-            raise ValueError(
-                f"motions checked every {step_m} m at radius {radius_m} m; the footprint keeps its clearance "
-                f"for steps <= {footprint.settings.motion_check_step_m} m, radius >= {footprint.turn_radius_m} m"
-            )
         self.footprint = footprint
         self.radius_m = radius_m
-        # Along the path the heading turns by ds / R, moving a point at the lever by lever * ds / R.
-        self.path_step_m = step_m / (1.0 + footprint.lever_m / radius_m)
+        self.path_step_m = path_check_step(footprint, radius_m, step_m)
         self.either_way = True
         self.step_m = step_m
         self._checker: DubinsMotionChecker | None = None

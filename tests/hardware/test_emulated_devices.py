@@ -10,7 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hardware.cia402_dictionary import cia402_dictionary
-from hardware.emulation import BaseGroundTruth, Cia402Drive, CommandLog
+from hardware.emulation.base_ground_truth import BaseGroundTruth
+from hardware.emulation.cia402_drive import Cia402Drive
+from hardware.emulation.command_log import CommandLog
 from hardware.emulation.robot_emulators import dynamixel_robot_bus
 from hardware.protocol import Packet, PacketParser
 

@@ -143,19 +143,24 @@ def test_a_seed_reproduces_its_plan(conf_group):
     assert c.waypoints.shape != a.waypoints.shape or not np.array_equal(c.waypoints, a.waypoints)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("name", PLANNING_WORLDS)
-def test_prm_solves_every_world_in_95_percent_of_20_seeds(conf_group, name):
-    scenario, planner = conf_group("scenario", name), conf_group("planner", "prm")
+def _checked_plans(scenario, planner, seeds) -> int:
+    """How many of ``seeds`` plan; each plan found passes `check_trajectories`."""
     solved = 0
-    for seed in range(20):
+    for seed in seeds:
         try:
             planned = build_trajectories(scenario, planner, seed)
         except PlanningError:
             continue
         solved += 1
         check_trajectories(scenario, planner, planned)
-    assert solved >= 19
+    return solved
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", PLANNING_WORLDS)
+def test_prm_solves_every_world_in_95_percent_of_20_seeds(conf_group, name):
+    scenario, planner = conf_group("scenario", name), conf_group("planner", "prm")
+    assert _checked_plans(scenario, planner, range(20)) >= 19
 
 
 ACCEPTANCE = Path(__file__).resolve().parent / "data" / "acceptance_worlds"
@@ -168,15 +173,7 @@ def test_prm_solves_the_acceptance_worlds_in_95_percent_of_20_seeds(name):
     from bench.plan_benchmark import load_group, planner_settings
 
     scenario, planner = load_group("scenario", name, [ACCEPTANCE]), planner_settings("prm")
-    solved = 0
-    for seed in range(20):
-        try:
-            planned = build_trajectories(scenario, planner, seed)
-        except PlanningError:
-            continue
-        solved += 1
-        check_trajectories(scenario, planner, planned)
-    assert solved >= 19
+    assert _checked_plans(scenario, planner, range(20)) >= 19
 
 
 def test_a_slow_machine_gets_the_same_improved_path(conf_group, monkeypatch):
