@@ -7,6 +7,7 @@ hardware's command limiter.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,32 +21,16 @@ Twist = tuple[float, float]
 
 
 @dataclass(frozen=True)
-class DriveModel:
-    """A differential drive with rim-speed, turn-rate and acceleration limits.
+class DriveModel(DriveLimits):
+    """A differential drive with rim-speed, turn-rate and acceleration limits (`DriveLimits`).
 
-    Attributes:
-        max_rim_mps: Largest rim speed of each wheel, and so of |v|, in [m/s].
-        max_angular_radps: Largest |omega| in [rad/s].
-        max_linear_accel_mps2: Largest |dv/dt| in [m/s^2].
-        max_angular_accel_radps2: Largest |domega/dt| in [rad/s^2].
-        wheel_radius_m: Wheel radius in [m].
-        wheel_separation_m: Distance between the wheels in [m].
+    ``max_linear_mps`` caps each wheel's rim speed, and so |v|.
     """
-
-    max_rim_mps: float
-    max_angular_radps: float
-    max_linear_accel_mps2: float
-    max_angular_accel_radps2: float
-    wheel_radius_m: float
-    wheel_separation_m: float
 
     @staticmethod
     def of(limits: DriveLimits) -> DriveModel:
         """The drive of a robot with ``limits``."""
-        return DriveModel(
-            limits.max_linear_mps, limits.max_angular_radps, limits.max_linear_accel_mps2,
-            limits.max_angular_accel_radps2, limits.wheel_radius_m, limits.wheel_separation_m,
-        )
+        return DriveModel(**{f.name: getattr(limits, f.name) for f in dataclasses.fields(DriveLimits)})
 
     def rim_speed(self, v: float, omega: float) -> float:
         """The faster wheel's rim speed |v| + |omega| * separation / 2 in [m/s]."""
@@ -54,23 +39,23 @@ class DriveModel:
     def limit(self, v: float, omega: float, tolerance: float = 0.0) -> Twist:
         """Scale (v [m/s], omega [rad/s]) down, keeping their ratio, until the drive can do them.
 
-        Each wheel's rim speed stays within ``max_rim_mps`` (so the Waffle Pi's 0.26 m/s caps v,
+        Each wheel's rim speed stays within ``max_linear_mps`` (so the Waffle Pi's 0.26 m/s caps v,
         and a turn at speed is slowed rather than made wider) and |omega| within
         ``max_angular_radps``. Keeping the ratio keeps the arc's curvature. A rim speed up to
-        ``max_rim_mps * (1 + tolerance)`` counts as within.
+        ``max_linear_mps * (1 + tolerance)`` counts as within.
         """
         fastest_wheel = self.rim_speed(v, omega)
         factor = 1.0
-        if fastest_wheel > self.max_rim_mps * (1.0 + tolerance):
-            factor = self.max_rim_mps / fastest_wheel
+        if fastest_wheel > self.max_linear_mps * (1.0 + tolerance):
+            factor = self.max_linear_mps / fastest_wheel
         if abs(omega) * factor > self.max_angular_radps:
             factor = self.max_angular_radps / abs(omega)
         return v * factor, omega * factor
 
     def clamp(self, v: float, omega: float) -> Twist:
-        """Clip v to ±``max_rim_mps`` and omega to ±``max_angular_radps`` each on its own (a firmware's clamp)."""
+        """Clip v to ±``max_linear_mps`` and omega to ±``max_angular_radps`` each on its own (a firmware's clamp)."""
         return (
-            min(max(float(v), -self.max_rim_mps), self.max_rim_mps),
+            min(max(float(v), -self.max_linear_mps), self.max_linear_mps),
             min(max(float(omega), -self.max_angular_radps), self.max_angular_radps),
         )
 
