@@ -21,7 +21,7 @@ from bench.registry import settings_from_mapping, under
 from bench.sim_registry import SIMS, parse_hardware
 from bench.trial_settings import RobotSettings, TrialSettings
 from methods.backend_protocol import BackendCapabilities, RobotLimits
-from methods.errors import ConfigError, check_positive
+from methods.errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,7 @@ class TrialConfig:
     Attributes:
         trial: The primary config's own keys.
         limits: The ``robot`` group as the limits every part enforces.
-        scenario: The ``scenario`` group (read by planning, which checks it).
+        scenario: The ``scenario`` group, checked (`methods.planning.Scenario`).
         planner: The ``planner`` group's settings (`methods.planning.PlannerSettings`).
         load_length_m: The rod's length between the attachment points in [m].
         height_m: Height of the end-effector trajectories in [m].
@@ -45,7 +45,7 @@ class TrialConfig:
 
     trial: TrialSettings
     limits: RobotLimits
-    scenario: Mapping[str, Any]
+    scenario: Any
     planner: Any
     load_length_m: float
     height_m: float
@@ -84,9 +84,8 @@ def parse_config(cfg: Mapping[str, Any]) -> TrialConfig:
     own = {k: v for k, v in cfg.items() if k not in _GROUPS}
     trial = settings_from_mapping(TrialSettings, own, "the primary config")
     limits = under("robot", lambda: robot_settings(cfg["robot"]).limits())
-    scenario = dict(cfg["scenario"])
-    load_length_m = under("scenario", lambda: _positive(scenario, "load_length_m"))
-    height_m = under("scenario", lambda: _positive(scenario, "height_m"))
+    scenario = under("scenario", lambda: _scenario(cfg["scenario"]))
+    load_length_m, height_m = scenario.load_length_m, scenario.height_m
     given = {"dt_s": trial.dt_s, "limits": limits}
     method_name = cfg["method"]["name"]
     method = (method_name, METHODS.parse(cfg["method"], **given))
@@ -259,7 +258,13 @@ def _follow_exact_curves(controllers: Any, curves: Any) -> None:
             controller.reference = controller.reference.following(curve.points, curve.curves.waypoint_s)
 
 
-def _check_planning(scenario: Mapping[str, Any], planner: Any) -> None:
+def _scenario(group: Mapping[str, Any]):
+    from methods.planning import Scenario
+
+    return Scenario.from_mapping(dict(group))
+
+
+def _check_planning(scenario: Any, planner: Any) -> None:
     """Every input error planning would raise (a start in collision too), without planning."""
     from methods.planning import check_planning_inputs
 
@@ -267,9 +272,3 @@ def _check_planning(scenario: Mapping[str, Any], planner: Any) -> None:
         check_planning_inputs(scenario, planner)
     except ConfigError as exc:
         raise (exc if exc.key.startswith("planner.") else exc.under("scenario")) from None
-
-
-def _positive(group: Mapping[str, Any], key: str) -> float:
-    if key not in group:
-        raise ConfigError(key, "is required")
-    return check_positive(key, group[key])

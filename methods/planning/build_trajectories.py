@@ -26,14 +26,14 @@ from methods.robot_state import Pose2D, wrap_angle
 RECHECK_SPACING_M = 0.05
 
 
-def build_trajectories(scenario: Mapping, planner: PlannerSettings, seed: int) -> PlannedTrajectories:
+def build_trajectories(scenario: Scenario | Mapping, planner: PlannerSettings, seed: int) -> PlannedTrajectories:
     """Turn a scenario into both robots' desired end-effector trajectories.
 
     A scenario with segments or waypoint lists is used as given (with every planner); one with a
     ``problem`` is planned with OMPL, post-processed and re-checked against the obstacles.
 
     Args:
-        scenario: The ``scenario`` config group as a plain mapping.
+        scenario: The checked scenario, or the ``scenario`` config group as a plain mapping (checked here).
         planner: The ``planner`` group's checked settings (its registry parses them from the config).
         seed: The trial's seed; it seeds OMPL's random number generator.
 
@@ -53,7 +53,7 @@ def build_trajectories(scenario: Mapping, planner: PlannerSettings, seed: int) -
         PlanningError: The world is valid but the planner found no acceptable path.
     """
     t0 = time.perf_counter()
-    parsed = Scenario.from_mapping(scenario)
+    parsed = _checked(scenario)
     settings = planner
     source = parsed.source
     metrics: dict[str, float | int] = {"roadmap_vertices": 0}
@@ -82,18 +82,22 @@ def build_trajectories(scenario: Mapping, planner: PlannerSettings, seed: int) -
     return PlannedTrajectories(waypoints, start_poses, parsed.obstacles, parsed.bounds, metrics, curves)
 
 
-def check_planning_inputs(scenario: Mapping, planner: PlannerSettings) -> None:
+def check_planning_inputs(scenario: Scenario | Mapping, planner: PlannerSettings) -> None:
     """Raise every input error `build_trajectories` would raise, without planning (milliseconds).
 
     For a command line to refuse a malformed scenario before any trial runs: the same
     `ScenarioError` / `ConfigError` (key and problem), including a start or goal in collision
     and a given path through an obstacle.
     """
-    parsed = Scenario.from_mapping(scenario)
+    parsed = _checked(scenario)
     if isinstance(parsed.source, PlanningProblem):
         _problem_footprint(parsed, parsed.source, planner)
     else:
         _given(parsed, planner)
+
+
+def _checked(scenario: Scenario | Mapping) -> Scenario:
+    return scenario if isinstance(scenario, Scenario) else Scenario.from_mapping(scenario)
 
 
 #: The exact load-centre geometry of a path source and the arc lengths [m] of its waypoints (None: no geometry

@@ -139,7 +139,7 @@
 - args: --config-dir {bad_input} scenario=heading_word
   error: 'error: scenario.path.start[2]: must be a number, got ''north'''
 - args: --config-dir {bad_input} scenario=height_negative
-  error: 'error: scenario.height_m: must be > 0, got -0.2'
+  error: 'error: scenario.height_m: must be a number > 0, got -0.2'
 - args: --config-dir {bad_input} scenario=misspelt_key
   starts_with: 'error: scenario.load_lenght_m: is not a key of scenario; allowed: '
 - args: --config-dir {bad_input} scenario=misspelt_nested_key
@@ -203,7 +203,7 @@
 - args: method=teleport
   starts_with: 'error: method: unknown choice ''teleport''; allowed: '
 - args: scenario.load_length_m=-0.65
-  error: 'error: scenario.load_length_m: must be > 0, got -0.65'
+  error: 'error: scenario.load_length_m: must be a number > 0, got -0.65'
 - args: leader=robot3
   error: 'error: leader: must be one of robot1, robot2, auto; got ''robot3'''
 - args: leader=auto leader_criterion=nearest
