@@ -16,12 +16,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from bench.conditioned_backend import conditions_from_config, make_conditioned_backend
-from bench.group_registries import BASE_METHODS, IKS, METHODS, SYNCS
+from bench.group_registries import BASE_METHODS, IKS, METHODS, PLANNERS, SYNCS
 from bench.registry import settings_from_mapping, under
 from bench.sim_registry import SIMS, parse_hardware
 from bench.trial_settings import RobotSettings, TrialSettings
 from methods.backend_protocol import BackendCapabilities, RobotLimits
-from methods.errors import ConfigError, check_positive
+from methods.errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -31,8 +31,8 @@ class TrialConfig:
     Attributes:
         trial: The primary config's own keys.
         limits: The ``robot`` group as the limits every part enforces.
-        scenario: The ``scenario`` group (read by planning, which checks it).
-        planner: The ``planner`` group (read by planning, which checks it).
+        scenario: The ``scenario`` group, checked (`methods.planning.Scenario`).
+        planner: The ``planner`` group's settings (`methods.planning.PlannerSettings`).
         load_length_m: The rod's length between the attachment points in [m].
         height_m: Height of the end-effector trajectories in [m].
         method: ``method.name`` and its settings.
@@ -45,8 +45,8 @@ class TrialConfig:
 
     trial: TrialSettings
     limits: RobotLimits
-    scenario: Mapping[str, Any]
-    planner: Mapping[str, Any]
+    scenario: Any
+    planner: Any
     load_length_m: float
     height_m: float
     method: tuple[str, Any]
@@ -84,9 +84,8 @@ def parse_config(cfg: Mapping[str, Any]) -> TrialConfig:
     own = {k: v for k, v in cfg.items() if k not in _GROUPS}
     trial = settings_from_mapping(TrialSettings, own, "the primary config")
     limits = under("robot", lambda: robot_settings(cfg["robot"]).limits())
-    scenario = dict(cfg["scenario"])
-    load_length_m = under("scenario", lambda: _positive(scenario, "load_length_m"))
-    height_m = under("scenario", lambda: _positive(scenario, "height_m"))
+    scenario = under("scenario", lambda: _scenario(cfg["scenario"]))
+    load_length_m, height_m = scenario.load_length_m, scenario.height_m
     given = {"dt_s": trial.dt_s, "limits": limits}
     method_name = cfg["method"]["name"]
     method = (method_name, METHODS.parse(cfg["method"], **given))
@@ -94,11 +93,12 @@ def parse_config(cfg: Mapping[str, Any]) -> TrialConfig:
     if method_name in BASE_METHODS:
         sync = (cfg["sync"]["name"], SYNCS.parse(cfg["sync"], **given))
     ik = (cfg["ik"]["name"], IKS.parse(cfg["ik"], **given))
+    planner = PLANNERS.parse(cfg["planner"])
     sim = (cfg["sim"]["name"], SIMS.parse(cfg["sim"], **given))
     hardware = parse_hardware(cfg.get("hardware"), trial.dt_s) if sim[0] == "hardware" else None
     conditions = conditions_from_config(cfg)
     config = TrialConfig(
-        trial=trial, limits=limits, scenario=scenario, planner=dict(cfg["planner"]), load_length_m=load_length_m,
+        trial=trial, limits=limits, scenario=scenario, planner=planner, load_length_m=load_length_m,
         height_m=height_m, method=method, sync=sync, ik=ik, sim=sim, hardware=hardware, conditions=conditions,
     )
     _check_reach(config)
@@ -258,7 +258,13 @@ def _follow_exact_curves(controllers: Any, curves: Any) -> None:
             controller.reference = controller.reference.following(curve.points, curve.curves.waypoint_s)
 
 
-def _check_planning(scenario: Mapping[str, Any], planner: Mapping[str, Any]) -> None:
+def _scenario(group: Mapping[str, Any]):
+    from methods.planning import Scenario
+
+    return Scenario.from_mapping(dict(group))
+
+
+def _check_planning(scenario: Any, planner: Any) -> None:
     """Every input error planning would raise (a start in collision too), without planning."""
     from methods.planning import check_planning_inputs
 
@@ -266,9 +272,3 @@ def _check_planning(scenario: Mapping[str, Any], planner: Mapping[str, Any]) -> 
         check_planning_inputs(scenario, planner)
     except ConfigError as exc:
         raise (exc if exc.key.startswith("planner.") else exc.under("scenario")) from None
-
-
-def _positive(group: Mapping[str, Any], key: str) -> float:
-    if key not in group:
-        raise ConfigError(key, "is required")
-    return check_positive(key, group[key])
