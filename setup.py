@@ -1,4 +1,7 @@
-"""The build of the compiled ``methods.ik._sqp_kernel`` and of the wheel's data files (all else: pyproject.toml).
+"""The build of the compiled kernels and of the wheel's data files (all else: pyproject.toml).
+
+The kernels: ``methods.ik._sqp_kernel`` (the IK's SQP loop), ``methods.planning._footprint_kernel``
+(the planner's motion check) and ``methods.mpc._slq_kernel`` (SLQ MPC's iterations, Eigen only).
 
 The kernel is compiled against the headers the ProxSuite and Eigen wheels ship under
 ``cmeel.prefix/include`` (it computes the arm's kinematics itself: Pinocchio's headers took two
@@ -37,10 +40,14 @@ SOURCE = "methods/ik/sqp_kernel.cpp"
 HEADER_DISTRIBUTIONS = ("proxsuite", "cmeel-eigen")
 #: The digest of the source, compiled in: `ProxsuiteSQP` refuses a module built from another.
 SOURCE_SHA256 = hashlib.sha256((HERE / SOURCE).read_bytes()).hexdigest()
+SLQ_SOURCE = "methods/mpc/slq_kernel.cpp"
+#: The same for SLQ MPC's kernel (`methods.mpc.slq_kernel_path` refuses a stale module).
+SLQ_SOURCE_SHA256 = hashlib.sha256((HERE / SLQ_SOURCE).read_bytes()).hexdigest()
 #: The compile's usual length, said before it starts (measured: see the README's install section).
 USUAL_COMPILE = {
     "methods.ik._sqp_kernel": "usually about 50 s of one core",
     "methods.planning._footprint_kernel": "usually about 15 s of one core",
+    "methods.mpc._slq_kernel": "usually about 25 s of one core",
 }
 #: Each compiled module: its source, what it is, and what runs without it.
 EXTENSIONS = {
@@ -53,6 +60,11 @@ EXTENSIONS = {
         "methods/planning/footprint_kernel.cpp",
         "the planner's compiled motion check",
         "the planner checks motions with NumPy, the same answers, slower",
+    ),
+    "methods.mpc._slq_kernel": (
+        SLQ_SOURCE,
+        "the compiled SLQ iterations of method=mpc",
+        "method=mpc runs its Python loop, the same iterates, ~20x slower per period",
     ),
 }
 #: The data files a wheel carries inside the `bench` package: (source in the checkout, target under bench/).
@@ -161,12 +173,20 @@ def ext_modules() -> list[Extension]:
             language="c++",
             extra_compile_args=["-std=c++17", "-fvisibility=hidden", "-g0", "-O3", "-ffp-contract=off"],
         ),
+        # mpc19: SLQ MPC's iterations (methods.mpc.slq_kernel_path falls back to the Python loop without it)
+        Extension(
+            "methods.mpc._slq_kernel",
+            [SLQ_SOURCE],
+            language="c++",
+            define_macros=[("NDEBUG", None), ("SLQ_KERNEL_SOURCE_SHA256", f'"{SLQ_SOURCE_SHA256}"')],
+            extra_compile_args=["-std=c++17", "-fvisibility=hidden", "-g0", "-O2", "-ffp-contract=off"],
+        ),
     ]
 
 
 setup(
     cmdclass={"build_ext": BuildKernel, "build_py": BuildWithData},
     ext_modules=ext_modules(),
-    # the two kernels compile side by side (one thread each; the compiles are separate g++ processes)
-    options={"build_ext": {"parallel": max(1, min(2, os.cpu_count() or 1))}},
+    # the kernels compile side by side, one g++ process per core (three kernels: at most three)
+    options={"build_ext": {"parallel": max(1, min(3, os.cpu_count() or 1))}},
 )

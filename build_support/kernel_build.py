@@ -1,8 +1,8 @@
 """Whether the install builds the compiled kernels: shared by setup.py and the build backend.
 
-The kernels are ``methods.ik._sqp_kernel`` (the SQP loop of ``ik=proxsuite``) and
-``methods.planning._footprint_kernel`` (the planner's motion check); each has a Python
-equivalent that runs where it is not built. ``LF_BUILD_KERNEL`` chooses:
+The kernels are ``methods.ik._sqp_kernel`` (the SQP loop of ``ik=proxsuite``),
+``methods.planning._footprint_kernel`` (the planner's motion check) and ``methods.mpc._slq_kernel``
+(SLQ MPC's iterations); each has a Python equivalent that runs where it is not built. ``LF_BUILD_KERNEL`` chooses:
 
 - unset or ``auto``: build them where a C++ compiler and the Python headers are found; where
   they are not, or a compile fails, install without it (``ik=proxsuite`` then runs its Python

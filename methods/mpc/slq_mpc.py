@@ -20,32 +20,30 @@ grows when a line search fails and shrinks when one succeeds.
 
 The optional ``pitch_weight`` adds w (q2 + q3 + q4)^2, pulling the gripper horizontal as the
 hardware needs; the paper's MPC has no such term, so it defaults to 0.
+
+The iterations run compiled (``methods/mpc/slq_kernel.cpp``) or in Python (`SlqPythonSolver`),
+the same iterates either way; ``LF_SLQ_KERNEL`` chooses (`methods.mpc.slq_kernel_path`), and
+`SlqMpcGroup` solves several robots' periods in one call.
 """
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from methods.backend_protocol import RobotLimits
 from methods.errors import ConfigError, check_positive
-from methods.mpc.mobile_manipulator_model import INPUT_DIM, STATE_DIM, MobileManipulatorModel
+from methods.mpc.mobile_manipulator_model import INPUT_DIM, MobileManipulatorModel
 from methods.mpc.mpc_settings import MpcSettings, diagonal
 from methods.mpc.omx_kinematics import OmxKinematics
 from methods.mpc.reference_trajectory import ReferenceTrajectory
 from methods.mpc.relaxed_barrier import RelaxedBarrier
+from methods.mpc.slq_kernel_path import announce_path, slq_path
+from methods.mpc.slq_python_solver import SlqPythonSolver
+from methods.mpc.slq_solution import SlqPeriod, SlqSolution, TracedSolve
 from methods.robot_state import ARM_DOF, Pose2D, RobotCommand
-
-
-@functools.cache
-def _dposv() -> Callable[..., Any]:
-    """LAPACK's ``dposv`` (Cholesky solve), imported on first use: scipy.linalg is needed by method=mpc only."""
-    from scipy.linalg import lapack
-
-    return lapack.dposv
 
 #: The paper's joint limits in [rad] (Sec. IV-A).
 PAPER_JOINT_LOWER = np.array([-0.9, -0.57, -0.3, -0.5]) * np.pi
@@ -53,10 +51,6 @@ PAPER_JOINT_LOWER = np.array([-0.9, -0.57, -0.3, -0.5]) * np.pi
 PAPER_JOINT_UPPER = np.array([0.9, 0.5, 0.44, 0.65]) * np.pi
 #: The Waffle Pi's (|v| [m/s], |omega| [rad/s]) limits (FACTS.md), used without ``limits``.
 WAFFLE_PI_SPEED_LIMITS = (0.26, 1.82)
-#: Step sizes tried by the forward line search.
-LINE_SEARCH_STEPS = (1.0, 0.5, 0.25, 0.1)
-_ARMIJO = 1e-4
-_LAMBDA_MIN, _LAMBDA_MAX = 1e-8, 1e6
 
 
 class SlqMpc:
@@ -184,11 +178,24 @@ class SlqMpc:
         self._u_half = 0.5 * (self.input_upper - self.input_lower)
         self._q_mid = 0.5 * (self.joint_upper + self.joint_lower)
         self._q_half = 0.5 * (self.joint_upper - self.joint_lower)
-        n = self.horizon
-        self._w = np.ones(n)
-        self._w[-1] = self.terminal_scale
-        self._pitch = np.zeros(STATE_DIM)
-        self._pitch[4:7] = 1.0
+        stage_weights = np.ones(self.horizon)
+        stage_weights[-1] = self.terminal_scale
+        self._step_times = self.dt_s * np.arange(1, self.horizon + 1)
+        #: The problem's terms in Python (the Python path's solver; `rollout`, `cost`, `quadratise`).
+        self.terms = SlqPythonSolver(self.model, self.q_weight, self.r_weight, stage_weights, self.barrier,
+                                     self._u_mid, self._u_half, self._q_mid, self._q_half, self.pitch_weight,
+                                     self.convergence_tolerance)
+        #: The iterations' path, ``compiled`` or ``python`` (`slq_path`: ``LF_SLQ_KERNEL``).
+        self.path, why = slq_path()
+        if self.path == "compiled":
+            from methods.mpc.slq_compiled_solver import SlqCompiledSolver
+
+            self.solver: SlqPythonSolver | SlqCompiledSolver = SlqCompiledSolver(self.terms)
+        else:
+            self.solver = self.terms
+        announce_path(self.path, why)
+        #: A list to record every solve in (`TracedSolve`: inputs, iterates, outcome); None: no recording.
+        self.trace: list[TracedSolve] | None = None
         self._lambda = 1e-6
         self._u_nominal: np.ndarray | None = None
         self._last_time_s: float | None = None
@@ -209,22 +216,18 @@ class SlqMpc:
         """Optimise over the horizon from the measured state and return the first input.
 
         The returned velocities are clipped to the hard limits (the barriers are soft) and the
-        joint targets are ``joints + qdot * dt`` clipped to the joint limits.
+        joint targets are ``joints + qdot * dt`` clipped to the joint limits (`complete_period`;
+        `SlqMpcGroup` solves several robots' periods in one call).
 
         Args:
             pose: Measured base pose.
             joints: (4,) measured joint angles in [rad].
             time_s: Time since the start of the trial in [s] (the reference's clock).
         """
-        joints = np.asarray(joints, dtype=float)
-        x0 = np.concatenate([[pose.x, pose.y, pose.theta], joints])
-        u_init, iterations = self._warm_start(time_s)
-        ref = self.reference.sample(time_s + self.dt_s * np.arange(1, self.horizon + 1))
-        xs, us, cost = self.solve(x0, u_init, ref, iterations)
-        self._u_nominal, self._last_time_s = us, float(time_s)
-        u0 = np.clip(us[0], self.input_lower, self.input_upper)
-        target = np.clip(joints + u0[2:] * self.dt_s, self.joint_lower, self.joint_upper)
-        return RobotCommand(float(u0[0]), float(u0[1]), target)
+        period = self.prepare_period(pose, joints, time_s)
+        solution = self.solver.solve(period.x0, period.u_init, period.reference, period.iterations, self._lambda,
+                                     self.trace is not None)
+        return self.complete_period(period, solution, joints)
 
     def finished(self, pose: Pose2D, joints: np.ndarray, time_s: float) -> bool:
         """The reference has ended and the end effector is within the tolerance of the last waypoint."""
@@ -236,10 +239,29 @@ class SlqMpc:
 
     # ------------------------------------------------------------------ solver
 
+    def prepare_period(self, pose: Pose2D, joints: np.ndarray, time_s: float) -> SlqPeriod:
+        """The measured state, warm start, reference and budget of the period starting at ``time_s`` [s]."""
+        x0 = np.array([pose.x, pose.y, pose.theta, *np.asarray(joints, dtype=float)])
+        u_init, iterations = self._warm_start(time_s)
+        ref = self.reference.sample(time_s + self._step_times)
+        return SlqPeriod(float(time_s), x0, u_init, ref, iterations)
+
+    def complete_period(self, period: SlqPeriod, solution: SlqSolution, joints: np.ndarray) -> RobotCommand:
+        """Keep the solution (next warm start, LM term, diagnostics) and return the command it gives.
+
+        The returned velocities are clipped to the hard limits (the barriers are soft) and the
+        joint targets are ``joints + qdot * dt`` clipped to the joint limits.
+        """
+        self._settle(period, solution)
+        self._u_nominal, self._last_time_s = solution.us, period.time_s
+        u0 = np.clip(solution.us[0], self.input_lower, self.input_upper)
+        target = np.clip(np.asarray(joints, dtype=float) + u0[2:] * self.dt_s, self.joint_lower, self.joint_upper)
+        return RobotCommand(float(u0[0]), float(u0[1]), target)
+
     def solve(
         self, x0: np.ndarray, u_init: np.ndarray, reference: np.ndarray, iterations: int
     ) -> tuple[np.ndarray, np.ndarray, float]:
-        """Run ``iterations`` SLQ iterations from the initial input sequence.
+        """Run ``iterations`` SLQ iterations from the initial input sequence (on `path`).
 
         Args:
             x0: (7,) initial state.
@@ -250,159 +272,32 @@ class SlqMpc:
         Returns:
             States (N + 1, 7), inputs (N, 6) and the cost of the final nominal trajectory.
         """
-        us = np.array(u_init, dtype=float)
-        xs = self.rollout(x0, us)
-        cost = self.cost(xs, us, reference)
-        accepted = 0
-        done = 0
-        for _ in range(iterations):
-            done += 1
-            terms = self.quadratise(xs, us, reference)
-            gains = self._backward(xs, us, terms)
-            if gains is None:
-                self._lambda = min(self._lambda * 10.0, _LAMBDA_MAX)
-                continue
-            k_ff, k_fb, dv1, dv2 = gains
-            if -dv1 <= max(self.convergence_tolerance * abs(cost), 1e-12):
-                break
-            step = self._line_search(x0, xs, us, k_ff, k_fb, dv1, dv2, reference, cost)
-            if step is None:
-                self._lambda = min(self._lambda * 10.0, _LAMBDA_MAX)
-                continue
-            xs, us, cost = step
-            accepted += 1
-            self._lambda = max(self._lambda / 10.0, _LAMBDA_MIN)
-        self.last_cost, self.last_iterations, self.last_accepted = cost, done, accepted
-        return xs, us, cost
+        period = SlqPeriod(float("nan"), np.asarray(x0, dtype=float), np.asarray(u_init, dtype=float),
+                           np.asarray(reference, dtype=float), int(iterations))
+        solution = self.solver.solve(period.x0, period.u_init, period.reference, period.iterations, self._lambda,
+                                     self.trace is not None)
+        self._settle(period, solution)
+        return solution.xs, solution.us, solution.cost
+
+    def _settle(self, period: SlqPeriod, solution: SlqSolution) -> None:
+        """The LM term and diagnostics after a solve; the solve recorded where `trace` is a list."""
+        if self.trace is not None:
+            self.trace.append(TracedSolve(period.x0, period.u_init, period.reference, period.iterations,
+                                          self._lambda, solution))
+        self._lambda = solution.lam
+        self.last_cost, self.last_iterations, self.last_accepted = solution.cost, solution.iterations, solution.accepted
 
     def rollout(self, x0: np.ndarray, us: np.ndarray) -> np.ndarray:
         """Open-loop states (N + 1, 7) from ``x0`` under inputs ``us`` (N, 6)."""
-        xs = np.empty((us.shape[0] + 1, STATE_DIM))
-        xs[0] = x0
-        for t in range(us.shape[0]):
-            xs[t + 1] = self.model.step(xs[t], us[t])
-        return xs
+        return self.terms.rollout(x0, us)
 
     def cost(self, xs: np.ndarray, us: np.ndarray, reference: np.ndarray) -> float:
         """Total cost J of a trajectory (states (N + 1, 7), inputs (N, 6), reference (N, 3))."""
-        ee, _ = self.model.end_effector(xs[1:], jacobian=False)
-        err = ee - reference
-        total = float(np.sum(self._w * np.einsum("ti,i,ti->t", err, self.q_weight, err)))
-        total += float(np.einsum("ti,i,ti->", us, self.r_weight, us))
-        total += self.barrier.box_value((us - self._u_mid) / self._u_half, -1.0, 1.0)
-        total += self.barrier.box_value((xs[1:, 3:] - self._q_mid) / self._q_half, -1.0, 1.0)
-        if self.pitch_weight > 0.0:
-            total += self.pitch_weight * float(np.sum(np.sum(xs[1:, 4:7], axis=1) ** 2))
-        return total
+        return self.terms.cost(xs, us, reference)
 
     def quadratise(self, xs: np.ndarray, us: np.ndarray, reference: np.ndarray) -> dict[str, np.ndarray]:
-        """Gradients and (Gauss-Newton) Hessians of the cost along a trajectory.
-
-        Returns:
-            ``lx`` (N + 1, 7) and ``lxx`` (N + 1, 7, 7) of the state terms (row 0 is zero: x_0 is
-            fixed), ``lu`` (N, 6) and ``luu`` (N, 6) (the input Hessian is diagonal).
-        """
-        n = us.shape[0]
-        ee, jac = self.model.end_effector(xs[1:])
-        err = ee - reference
-        wq = self._w[:, None] * self.q_weight[None, :]
-        lx = np.zeros((n + 1, STATE_DIM))
-        lxx = np.zeros((n + 1, STATE_DIM, STATE_DIM))
-        wjac = wq[:, :, None] * jac
-        lx[1:] = 2.0 * np.einsum("tij,ti->tj", wjac, err)
-        lxx[1:] = 2.0 * np.einsum("tij,tik->tjk", jac, wjac)
-        qb = self.barrier.box((xs[1:, 3:] - self._q_mid) / self._q_half, -1.0, 1.0)
-        lx[1:, 3:] += qb.gradient / self._q_half
-        idx = np.arange(3, STATE_DIM)
-        lxx[1:, idx, idx] += qb.hessian / self._q_half**2
-        if self.pitch_weight > 0.0:
-            pitch = np.sum(xs[1:, 4:7], axis=1)
-            lx[1:] += 2.0 * self.pitch_weight * pitch[:, None] * self._pitch
-            lxx[1:] += 2.0 * self.pitch_weight * np.outer(self._pitch, self._pitch)
-        ub = self.barrier.box((us - self._u_mid) / self._u_half, -1.0, 1.0)
-        lu = 2.0 * self.r_weight * us + ub.gradient / self._u_half
-        luu = 2.0 * self.r_weight + ub.hessian / self._u_half**2
-        return {"lx": lx, "lxx": lxx, "lu": lu, "luu": luu}
-
-    def _backward(
-        self, xs: np.ndarray, us: np.ndarray, terms: dict[str, np.ndarray]
-    ) -> tuple[np.ndarray, np.ndarray, float, float] | None:
-        """Riccati recursion: feedforward k (N, 6), feedback K (N, 6, 7), expected-change terms.
-
-        With z = (dx, du) and F_t = [A_t B_t], the stage's Q-function is Q_zz = l_zz + F^T V_xx F,
-        Q_z = l_z + F^T V_x; then K = -Q_uu^-1 Q_ux, k = -Q_uu^-1 Q_u (Cholesky of the regularised
-        Q_uu) and V_x = Q_x + Q_ux^T k, V_xx = Q_xx + Q_ux^T K.
-        """
-        n = us.shape[0]
-        nx, nz = STATE_DIM, STATE_DIM + INPUT_DIM
-        dposv = _dposv()
-        a_mat, b_mat = self.model.linearise(xs[:-1], us)
-        f_mat = np.concatenate([a_mat, b_mat], axis=2)
-        f_tr = np.ascontiguousarray(np.transpose(f_mat, (0, 2, 1)))
-        lz = np.concatenate([terms["lx"][:n], terms["lu"]], axis=1)
-        lzz = np.zeros((n, nz, nz))
-        lzz[:, :nx, :nx] = terms["lxx"][:n]
-        diag = np.arange(nx, nz)
-        lzz[:, diag, diag] = terms["luu"]
-        luu_reg = np.zeros((n, INPUT_DIM, INPUT_DIM))
-        luu_reg[:, np.arange(INPUT_DIM), np.arange(INPUT_DIM)] = self._lambda
-        k_ff = np.empty((n, INPUT_DIM))
-        k_fb = np.empty((n, INPUT_DIM, nx))
-        q_u = np.empty((n, INPUT_DIM))
-        q_uu = np.empty((n, INPUT_DIM, INPUT_DIM))
-        vx = terms["lx"][n].copy()
-        vxx = terms["lxx"][n].copy()
-        rhs = np.empty((INPUT_DIM, nx + 1))
-        for t in range(n - 1, -1, -1):
-            ft_vxx = f_tr[t] @ vxx
-            qzz = ft_vxx @ f_mat[t] + lzz[t]
-            qz = f_tr[t] @ vx + lz[t]
-            rhs[:, :nx] = qzz[nx:, :nx]
-            rhs[:, nx] = qz[nx:]
-            _, sol, info = dposv(qzz[nx:, nx:] + luu_reg[t], rhs)
-            if info != 0:
-                return None
-            k_fb[t] = -sol[:, :nx]
-            k_ff[t] = -sol[:, nx]
-            q_u[t] = qz[nx:]
-            q_uu[t] = qzz[nx:, nx:]
-            qux_t = qzz[:nx, nx:]
-            vx = qz[:nx] + qux_t @ k_ff[t]
-            vxx = qzz[:nx, :nx] + qux_t @ k_fb[t]
-            vxx = 0.5 * (vxx + vxx.T)
-        if not (np.all(np.isfinite(k_ff)) and np.all(np.isfinite(k_fb))):
-            return None
-        dv1 = float(np.einsum("ti,ti->", k_ff, q_u))
-        dv2 = 0.5 * float(np.einsum("ti,tij,tj->", k_ff, q_uu, k_ff))
-        return k_ff, k_fb, dv1, dv2
-
-    def _line_search(
-        self,
-        x0: np.ndarray,
-        xs: np.ndarray,
-        us: np.ndarray,
-        k_ff: np.ndarray,
-        k_fb: np.ndarray,
-        dv1: float,
-        dv2: float,
-        reference: np.ndarray,
-        cost: float,
-    ) -> tuple[np.ndarray, np.ndarray, float] | None:
-        """Closed-loop forward rollouts with shrinking steps; the first with Armijo decrease wins."""
-        n = us.shape[0]
-        step_fn = self.model.step
-        for alpha in LINE_SEARCH_STEPS:
-            new_x = np.empty_like(xs)
-            new_u = np.empty_like(us)
-            new_x[0] = x0
-            for t in range(n):
-                new_u[t] = us[t] + alpha * k_ff[t] + k_fb[t] @ (new_x[t] - xs[t])
-                new_x[t + 1] = step_fn(new_x[t], new_u[t])
-            new_cost = self.cost(new_x, new_u, reference)
-            expected = -(alpha * dv1 + alpha * alpha * dv2)
-            if np.isfinite(new_cost) and cost - new_cost >= _ARMIJO * expected and new_cost < cost:
-                return new_x, new_u, new_cost
-        return None
+        """Gradients and Gauss-Newton Hessians of the cost (`SlqPythonSolver.quadratise`)."""
+        return self.terms.quadratise(xs, us, reference)
 
     def _warm_start(self, time_s: float) -> tuple[np.ndarray, int]:
         """Previous inputs shifted by the elapsed periods (last one repeated), or zeros when cold."""

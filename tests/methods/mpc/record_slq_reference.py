@@ -19,18 +19,22 @@ For every solve the file holds its inputs (``x0``, ``u_init``, ``ref``, the iter
 the LM term before and after) and the iterate at the start of each iteration and at the end
 (``xs``, ``us``, ``cost``), with the iterations run and the steps accepted; keys are
 ``<scenario>__<name>``. `run` is what the recording test calls on each path.
+
+The recording was taken by wrapping ``SlqMpc.solve`` and ``SlqMpc.quadratise`` (called at the start
+of each iteration) of that commit; `run` now reads the same quantities from ``SlqMpc.trace``,
+which both paths fill.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from methods.ik.arm_model import ArmModel
 from methods.mpc.slq_mpc import SlqMpc
+from methods.mpc.slq_mpc_group import SlqMpcGroup
 from methods.robot_state import Pose2D
 from methods.unicycle import integrate_unicycle
 from sims.assets import urdf_path
@@ -79,57 +83,43 @@ def scenario(name: str, arm: ArmModel) -> tuple[list[SlqMpc], list[Pose2D], list
     raise ValueError(f"scenario {name!r}; allowed: {', '.join(SCENARIOS)}")
 
 
-def trace_solves(mpc: SlqMpc, solves: list[dict]) -> None:
-    """Make ``mpc`` append each solve's inputs, iterates and outcome to ``solves``."""
-    solve = mpc.solve
-    quadratise = mpc.quadratise
+def run(name: str, arm: ArmModel, together: bool = True) -> dict[str, np.ndarray]:
+    """Scenario ``name`` in closed loop; its solves as arrays keyed ``<name>__<field>`` (robots alternate).
 
-    def traced_solve(x0, u_init, reference, iterations):
-        record = {"x0": np.array(x0), "u_init": np.array(u_init), "ref": np.array(reference),
-                  "budget": iterations, "lambda_in": mpc._lambda, "iterates": []}
-        solves.append(record)
-        xs, us, cost = solve(x0, u_init, reference, iterations)
-        record["iterates"].append((xs.copy(), us.copy(), cost))
-        record.update(lambda_out=mpc._lambda, done=mpc.last_iterations, accepted=mpc.last_accepted)
-        return xs, us, cost
-
-    def traced_quadratise(xs, us, reference):
-        solves[-1]["iterates"].append((xs.copy(), us.copy(), mpc.cost(xs, us, reference)))
-        return quadratise(xs, us, reference)
-
-    mpc.solve = traced_solve  # type: ignore[method-assign]
-    mpc.quadratise = traced_quadratise  # type: ignore[method-assign]
-
-
-def run(name: str, arm: ArmModel, trace: Callable[[SlqMpc, list[dict]], None] = trace_solves) -> dict[str, np.ndarray]:
-    """Scenario ``name`` in closed loop; its solves as arrays keyed ``<name>__<field>`` (robots alternate)."""
+    ``together``: both robots' periods in one `SlqMpcGroup` call; else each robot's ``command``.
+    """
     mpcs, poses, joints, times = scenario(name, arm)
-    solves: list[dict] = []
+    solves: list = []
     for mpc in mpcs:
-        trace(mpc, solves)
+        mpc.trace = solves
+    group = SlqMpcGroup(mpcs)
     commands = []
     for a in range(2):
         mpcs[a].reset(poses[a], joints[a])
     for t in times:
-        for a in range(2):
-            cmd = mpcs[a].command(poses[a], joints[a], t)
+        if together:
+            cmds = group.commands(poses, joints, t)
+        else:
+            cmds = [mpcs[a].command(poses[a], joints[a], t) for a in range(2)]
+        for a, cmd in enumerate(cmds):
             commands.append(np.concatenate([[cmd.v, cmd.omega], cmd.joints]))
             poses[a] = integrate_unicycle(poses[a], cmd.v, cmd.omega, DT_S)
             joints[a] = cmd.joints
+    traces = [s.solution.trace for s in solves]
     out = {
-        "x0": np.stack([s["x0"] for s in solves]),
-        "u_init": np.stack([s["u_init"] for s in solves]),
-        "ref": np.stack([s["ref"] for s in solves]),
-        "budget": np.array([s["budget"] for s in solves]),
-        "lambda_in": np.array([s["lambda_in"] for s in solves]),
-        "lambda_out": np.array([s["lambda_out"] for s in solves]),
-        "done": np.array([s["done"] for s in solves]),
-        "accepted": np.array([s["accepted"] for s in solves]),
+        "x0": np.stack([s.x0 for s in solves]),
+        "u_init": np.stack([s.u_init for s in solves]),
+        "ref": np.stack([s.reference for s in solves]),
+        "budget": np.array([s.iterations for s in solves]),
+        "lambda_in": np.array([s.lam for s in solves]),
+        "lambda_out": np.array([s.solution.lam for s in solves]),
+        "done": np.array([s.solution.iterations for s in solves]),
+        "accepted": np.array([s.solution.accepted for s in solves]),
         "command": np.stack(commands),
-        "solve_of_iterate": np.concatenate([[k] * len(s["iterates"]) for k, s in enumerate(solves)]),
-        "xs": np.stack([it[0] for s in solves for it in s["iterates"]]),
-        "us": np.stack([it[1] for s in solves for it in s["iterates"]]),
-        "cost": np.array([it[2] for s in solves for it in s["iterates"]]),
+        "solve_of_iterate": np.concatenate([[k] * len(tr.cost) for k, tr in enumerate(traces)]),
+        "xs": np.concatenate([tr.xs for tr in traces]),
+        "us": np.concatenate([tr.us for tr in traces]),
+        "cost": np.concatenate([tr.cost for tr in traces]),
     }
     return {f"{name}__{key}": value for key, value in out.items()}
 

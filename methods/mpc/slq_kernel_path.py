@@ -1,0 +1,89 @@
+"""Which path SLQ MPC's iterations take: the compiled ``methods.mpc._slq_kernel`` or the Python loop.
+
+``LF_SLQ_KERNEL=auto`` (the default) takes the kernel where it is built from the
+``slq_kernel.cpp`` beside this file, else the Python loop (`SlqPythonSolver`, the same
+iterates); ``compiled`` insists on the kernel; ``python`` takes the loop even where the kernel is
+built. The first `SlqMpc` of a process prints one line saying which path runs.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import os
+import sys
+from pathlib import Path
+from types import ModuleType
+
+from methods.errors import ConfigError
+
+#: The environment variable that chooses the path, and its values.
+PATH_VARIABLE = "LF_SLQ_KERNEL"
+PATHS = ("auto", "compiled", "python")
+#: The kernel's source, beside this file in a source checkout (not in an installed wheel).
+_KERNEL_SOURCE = Path(__file__).with_name("slq_kernel.cpp")
+#: What each path costs per control period, both robots, N = 20 (`tests/benchmarks/test_bench_slq_kernel.py`).
+_COST = {
+    "compiled": "about 0.3 ms per period for both robots",
+    "python": "about 6 ms per period for both robots",
+}
+
+
+def slq_path() -> tuple[str, str]:
+    """The path SLQ MPC takes, ``compiled`` or ``python``, and why (a few words).
+
+    Raises:
+        ConfigError: ``LF_SLQ_KERNEL`` holds another value, or (key ``LF_SLQ_KERNEL``) the
+            kernel is asked for and not built, or built from another ``slq_kernel.cpp``.
+    """
+    choice = os.environ.get(PATH_VARIABLE, "auto").strip().lower() or "auto"
+    if choice not in PATHS:
+        raise ConfigError(PATH_VARIABLE, f"is {choice!r}; allowed: {', '.join(PATHS)}")
+    if choice == "python":
+        return "python", f"{PATH_VARIABLE}=python"
+    problem = kernel_problem()
+    if problem is None:
+        return "compiled", f"{PATH_VARIABLE}={choice}"
+    if choice == "auto":
+        return "python", f"the compiled kernel is {problem}"
+    fix = "rebuild it" if problem.startswith("stale") else "build it (a C++17 compiler)"
+    raise ConfigError(
+        PATH_VARIABLE,
+        f"is 'compiled' but methods.mpc._slq_kernel is {problem}; {fix} with `pip install -e .`, "
+        "or use LF_SLQ_KERNEL=python (the same iterates, slower)",
+    )
+
+
+@functools.cache
+def kernel_problem() -> str | None:
+    """What keeps the compiled kernel from running here, in a few words (None: nothing)."""
+    try:
+        from methods.mpc import _slq_kernel
+    except ImportError:
+        return "not built"
+    if _KERNEL_SOURCE.is_file():
+        if hashlib.sha256(_KERNEL_SOURCE.read_bytes()).hexdigest() != _slq_kernel.SOURCE_SHA256:
+            return f"stale (built from another {_KERNEL_SOURCE.name})"
+    return None
+
+
+def kernel_module() -> ModuleType:
+    """The compiled ``methods.mpc._slq_kernel`` (call after `slq_path` said ``compiled``)."""
+    from methods.mpc import _slq_kernel
+
+    return _slq_kernel
+
+
+@functools.cache
+def announce_path(path: str, why: str) -> str:
+    """Print, once per process, which path SLQ MPC runs, why and what it costs (one line, stdout); return it."""
+    if path == "compiled":
+        line = f"method=mpc: compiled SLQ kernel (methods.mpc._slq_kernel), {_COST['compiled']}"
+    else:
+        fix = "rebuilds" if why.startswith("the compiled kernel is stale") else "with a C++17 compiler builds"
+        line = (
+            f"method=mpc: SLQ iterations in Python ({why}; same iterates), {_COST['python']}; "
+            f"`pip install -e .` {fix} the kernel"
+        )
+    print(line, file=sys.stdout, flush=True)
+    return line
