@@ -37,6 +37,10 @@ class WholeBodyMpcController:
     ) -> None:
         self.waypoints = np.asarray(waypoints, dtype=float)
         self.controllers = list(robots)
+        from methods.mpc.slq_mpc_group import SlqMpcGroup  # SlqMpc imported only where method=mpc runs
+
+        # SLQ MPCs: both robots' periods in one call (one kernel call on the compiled path)
+        self._group = SlqMpcGroup.of(self.controllers)
         self.lf = ik
         self.load_length_m = load_length_m
         self.home_joints = np.asarray(home_joints, dtype=float)
@@ -74,6 +78,11 @@ class WholeBodyMpcController:
 
     def commands(self, observation: Observation) -> list[RobotCommand]:
         """Each robot's MPC from its own observed pose and joints."""
+        if self._group is not None:
+            robots = observation.robots
+            cmds = self._group.commands([r.pose for r in robots], [r.joints for r in robots], observation.time_s)
+            self.joints_cmd = (cmds[0].joints, cmds[1].joints)
+            return cmds
         cmds = [
             self.controllers[a].command(observation.robots[a].pose, observation.robots[a].joints, observation.time_s)
             for a in range(2)
