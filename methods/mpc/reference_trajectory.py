@@ -42,6 +42,8 @@ class ReferenceTrajectory:
         self.times_s = t
         self.waypoints.setflags(write=False)
         self.times_s.setflags(write=False)
+        # np.interp copies a strided column on every call: keep each coordinate contiguous
+        self._columns = tuple(np.ascontiguousarray(w[:, i]) for i in range(3))
         if curve is not None:
             cs = np.array(curve_s, dtype=float).reshape(-1) if curve_s is not None else None
             if cs is None or cs.shape != t.shape or np.any(np.diff(cs) < 0.0):
@@ -101,8 +103,11 @@ class ReferenceTrajectory:
 
     def sample(self, times_s: np.ndarray) -> np.ndarray:
         """Reference points (k, 3) in [m] at times (k,) in [s]; clamped to the first/last waypoint."""
-        t = np.clip(np.asarray(times_s, dtype=float), 0.0, self.duration_s)
+        t = np.minimum(np.maximum(np.asarray(times_s, dtype=float), 0.0), self.times_s[-1])  # np.clip, faster
         if self.curve is not None:
             s = np.interp(np.ravel(t), self.times_s, self.curve_s)
             return np.asarray(self.curve(s), dtype=float).reshape(*np.shape(t), 3)
-        return np.stack([np.interp(t, self.times_s, self.waypoints[:, i]) for i in range(3)], axis=-1)
+        out = np.empty(np.shape(t) + (3,))
+        for i, column in enumerate(self._columns):
+            out[..., i] = np.interp(t, self.times_s, column)
+        return out

@@ -254,8 +254,10 @@ class SlqMpc:
         """
         self._settle(period, solution)
         self._u_nominal, self._last_time_s = solution.us, period.time_s
-        u0 = np.clip(solution.us[0], self.input_lower, self.input_upper)
-        target = np.clip(np.asarray(joints, dtype=float) + u0[2:] * self.dt_s, self.joint_lower, self.joint_upper)
+        # np.minimum(np.maximum(...)) is np.clip, without its per-call overhead
+        u0 = np.minimum(np.maximum(solution.us[0], self.input_lower), self.input_upper)
+        target = np.asarray(joints, dtype=float) + u0[2:] * self.dt_s
+        target = np.minimum(np.maximum(target, self.joint_lower), self.joint_upper)
         return RobotCommand(float(u0[0]), float(u0[1]), target)
 
     def solve(
