@@ -6,7 +6,7 @@
 // algorithm with the same names: the model of `MobileManipulatorModel` (exact arc over one
 // period, its Jacobians), the OMX closed form of `OmxKinematics`, the relaxed barrier of
 // `RelaxedBarrier` on the normalised margins, the Gauss-Newton tracking Hessian, the Cholesky
-// solve of the regularised Q_uu (upper triangle, as LAPACK's dposv), the Armijo line search and
+// solve of the regularised Q_uu (upper triangle, LAPACK dposv's algorithm), the Armijo line search and
 // the Levenberg-Marquardt schedule. tests/methods/mpc/test_slq_reference.py holds both paths to
 // the recording of the Python loop. Eigen is used header-only, fixed-size.
 
@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -35,7 +34,6 @@ namespace {
 
 constexpr int kNx = 7;   // state: x, y, theta, q1..q4
 constexpr int kNu = 6;   // input: v, omega, qdot1..qdot4
-constexpr int kNz = 13;  // (dx, du)
 // Below this |a| [rad] S(a) = sin(a)/a and S'(a) come from their Taylor series.
 constexpr double kSmallAngle = 1e-4;
 constexpr std::array<double, 4> kLineSearchSteps = {1.0, 0.5, 0.25, 0.1};
@@ -45,13 +43,9 @@ constexpr double kLambdaMin = 1e-8, kLambdaMax = 1e6;
 using Vec3 = Eigen::Vector3d;
 using VecX = Eigen::Matrix<double, kNx, 1>;
 using VecU = Eigen::Matrix<double, kNu, 1>;
-using VecZ = Eigen::Matrix<double, kNz, 1>;
 using MatXX = Eigen::Matrix<double, kNx, kNx>;
 using MatUU = Eigen::Matrix<double, kNu, kNu>;
 using MatUX = Eigen::Matrix<double, kNu, kNx>;
-using MatXZ = Eigen::Matrix<double, kNx, kNz>;
-using MatZX = Eigen::Matrix<double, kNz, kNx>;
-using MatZZ = Eigen::Matrix<double, kNz, kNz>;
 using Mat3X = Eigen::Matrix<double, 3, kNx>;
 using MatU8 = Eigen::Matrix<double, kNu, kNx + 1>;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
@@ -77,6 +71,36 @@ struct Trajectory {
   std::vector<VecX> xs;  // N + 1 states
   std::vector<VecU> us;  // N inputs
 };
+
+// Solve M X = B in place of B with M = U^T U, U from M's upper triangle (LAPACK's dpotf2 and
+// dpotrs with uplo = 'U'); false where M is not positive definite (a pivot <= 0 or NaN).
+bool cholesky_solve(MatUU& m, MatU8& b) {
+  for (int j = 0; j < kNu; ++j) {
+    double d = m(j, j);
+    for (int k = 0; k < j; ++k) d -= m(k, j) * m(k, j);
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    m(j, j) = d;
+    for (int i = j + 1; i < kNu; ++i) {
+      double v = m(j, i);
+      for (int k = 0; k < j; ++k) v -= m(k, j) * m(k, i);
+      m(j, i) = v / d;
+    }
+  }
+  for (int c = 0; c < b.cols(); ++c) {
+    for (int i = 0; i < kNu; ++i) {  // U^T y = b
+      double v = b(i, c);
+      for (int k = 0; k < i; ++k) v -= m(k, i) * b(k, c);
+      b(i, c) = v / m(i, i);
+    }
+    for (int i = kNu - 1; i >= 0; --i) {  // U x = y
+      double v = b(i, c);
+      for (int k = i + 1; k < kNu; ++k) v -= m(i, k) * b(k, c);
+      b(i, c) = v / m(i, i);
+    }
+  }
+  return true;
+}
 
 class SlqProblem {
  public:
@@ -215,8 +239,12 @@ class SlqProblem {
     }
   }
 
-  // F = [A B], the Jacobians of step at (x, u) (MobileManipulatorModel.linearise).
-  MatXZ linearise(const VecX& x, const VecU& u) const {
+  // The Jacobians of step at (x, u) (MobileManipulatorModel.linearise): A = I + a e_theta^T with
+  // a = (a0, a1, 0, ...); B's base columns (b00, b10) and (b01, b11, dt), its joint columns dt e_q.
+  struct Jacobians {
+    double a0, a1, b00, b10, b01, b11;
+  };
+  Jacobians linearise(const VecX& x, const VecU& u) const {
     const double v = u[0], omega = u[1];
     const double a = 0.5 * omega * dt_;
     double s, ds;
@@ -229,17 +257,8 @@ class SlqProblem {
     }
     const double phi = x[2] + a, c = std::cos(phi), sn = std::sin(phi);
     const double chord = v * dt_ * s, half = 0.5 * dt_;
-    MatXZ f = MatXZ::Zero();
-    f.leftCols<kNx>().setIdentity();
-    f(0, 2) = -chord * sn;
-    f(1, 2) = chord * c;
-    f(0, kNx + 0) = dt_ * s * c;
-    f(1, kNx + 0) = dt_ * s * sn;
-    f(0, kNx + 1) = v * dt_ * half * (ds * c - s * sn);
-    f(1, kNx + 1) = v * dt_ * half * (ds * sn + s * c);
-    f(2, kNx + 1) = dt_;
-    for (int i = 0; i < 4; ++i) f(3 + i, kNx + 2 + i) = dt_;
-    return f;
+    return {-chord * sn, chord * c, dt_ * s * c, dt_ * s * sn, v * dt_ * half * (ds * c - s * sn),
+            v * dt_ * half * (ds * sn + s * c)};
   }
 
   // Riccati recursion: gains and the expected-change terms; false where Q_uu + lambda I is not
@@ -250,29 +269,47 @@ class SlqProblem {
     MatXX vxx = lxx_[n];
     bool finite = true;
     for (int t = n - 1; t >= 0; --t) {
-      const MatXZ f = linearise(traj.xs[t], traj.us[t]);
-      const MatZX ft_vxx = f.transpose() * vxx;
-      MatZZ qzz = ft_vxx * f;
-      qzz.topLeftCorner<kNx, kNx>() += lxx_[t];
-      qzz.diagonal().tail<kNu>() += luu_[t];
-      VecZ qz = f.transpose() * vx;
-      qz.head<kNx>() += lx_[t];
-      qz.tail<kNu>() += lu_[t];
-      MatUU reg = qzz.bottomRightCorner<kNu, kNu>();
+      // Q_zz = l_zz + F^T V_xx F and Q_z = l_z + F^T V_x, F = [A B] applied by its sparsity
+      // (the Python multiplies the dense 13 x 7 F: the same terms, summed in another order)
+      const Jacobians f = linearise(traj.xs[t], traj.us[t]);
+      const double dt = dt_;
+      MatXX p = vxx;  // V A
+      p.col(2) += f.a0 * vxx.col(0) + f.a1 * vxx.col(1);
+      MatXX qxx = p;  // A^T V A + l_xx
+      qxx.row(2) += f.a0 * p.row(0) + f.a1 * p.row(1);
+      qxx += lxx_[t];
+      MatUX qux;  // B^T V A
+      qux.row(0) = f.b00 * p.row(0) + f.b10 * p.row(1);
+      qux.row(1) = f.b01 * p.row(0) + f.b11 * p.row(1) + dt * p.row(2);
+      qux.bottomRows<4>() = dt * p.bottomRows<4>();
+      Eigen::Matrix<double, kNx, kNu> vb;  // V B
+      vb.col(0) = f.b00 * vxx.col(0) + f.b10 * vxx.col(1);
+      vb.col(1) = f.b01 * vxx.col(0) + f.b11 * vxx.col(1) + dt * vxx.col(2);
+      vb.rightCols<4>() = dt * vxx.rightCols<4>();
+      MatUU quu;  // B^T V B + l_uu
+      quu.row(0) = f.b00 * vb.row(0) + f.b10 * vb.row(1);
+      quu.row(1) = f.b01 * vb.row(0) + f.b11 * vb.row(1) + dt * vb.row(2);
+      quu.bottomRows<4>() = dt * vb.bottomRows<4>();
+      quu.diagonal() += luu_[t];
+      VecX qx = vx + lx_[t];
+      qx[2] += f.a0 * vx[0] + f.a1 * vx[1];
+      VecU qu;
+      qu[0] = f.b00 * vx[0] + f.b10 * vx[1];
+      qu[1] = f.b01 * vx[0] + f.b11 * vx[1] + dt * vx[2];
+      qu.tail<4>() = dt * vx.tail<4>();
+      qu += lu_[t];
+      MatUU reg = quu;
       reg.diagonal().array() += lambda;
-      const Eigen::LLT<MatUU, Eigen::Upper> llt(reg);
-      if (llt.info() != Eigen::Success) return false;
-      MatU8 rhs;
-      rhs.leftCols<kNx>() = qzz.bottomLeftCorner<kNu, kNx>();
-      rhs.col(kNx) = qz.tail<kNu>();
-      const MatU8 sol = llt.solve(rhs);
+      MatU8 sol;
+      sol.leftCols<kNx>() = qux;
+      sol.col(kNx) = qu;
+      if (!cholesky_solve(reg, sol)) return false;
       k_fb_[t] = -sol.leftCols<kNx>();
       k_ff_[t] = -sol.col(kNx);
-      q_u_[t] = qz.tail<kNu>();
-      q_uu_[t] = qzz.bottomRightCorner<kNu, kNu>();
-      const auto qux = qzz.topRightCorner<kNx, kNu>();
-      vx = qz.head<kNx>() + qux * k_ff_[t];
-      vxx = qzz.topLeftCorner<kNx, kNx>() + qux * k_fb_[t];
+      q_u_[t] = qu;
+      q_uu_[t] = quu;
+      vx = qx + qux.transpose() * k_ff_[t];
+      vxx = qxx + qux.transpose().lazyProduct(k_fb_[t]);
       vxx = (0.5 * (vxx + vxx.transpose())).eval();
       finite = finite && k_ff_[t].allFinite() && k_fb_[t].allFinite();
     }

@@ -33,11 +33,11 @@ FLOATS = ("x0", "u_init", "ref", "lambda_in", "lambda_out", "command", "xs", "us
 #: Integer fields, compared exactly.
 COUNTS = ("budget", "done", "accepted", "solve_of_iterate")
 #: Round-off only. The Python path runs the recorded operations (measured: bit-equal). The kernel
-#: sums in another order, solves Q_uu with Eigen's Cholesky instead of LAPACK's and takes glibc's
-#: sin and cos instead of NumPy's: ~1e-16 relative per operation, amplified over 8 closed-loop
-#: periods and up to 15 iterations to at most 3e-12 of each field's scale (measured: 2.6e-12, the barrier
-#: scenario; 1.2e-14 on the paper's). A changed step, a flipped line-search decision or a missed term
-#: shows as 1e-4 or more.
+#: sums in another order (F = [A B] applied by its sparsity), solves Q_uu with its own Cholesky
+#: instead of LAPACK's and takes glibc's sin and cos instead of NumPy's: ~1e-16 relative per
+#: operation, amplified over 8 closed-loop periods and up to 15 iterations to at most 1e-11 of each
+#: field's scale (measured: 6.4e-12, the barrier scenario; 1.2e-14 on the paper's). A changed step,
+#: a flipped line-search decision or a missed term shows as 1e-4 or more.
 RELATIVE = 1e-9
 
 
