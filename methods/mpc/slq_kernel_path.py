@@ -22,10 +22,12 @@ PATH_VARIABLE = "LF_SLQ_KERNEL"
 PATHS = ("auto", "compiled", "python")
 #: The kernel's source, beside this file in a source checkout (not in an installed wheel).
 _KERNEL_SOURCE = Path(__file__).with_name("slq_kernel.cpp")
-#: What each path costs per control period, both robots, N = 20 (`tests/benchmarks/test_bench_slq_kernel.py`).
+#: What each path costs per control period, both robots, N = 20: medians of
+#: `tests/benchmarks/test_bench_slq_kernel.py` (0.16 and 16 ms side by side at load 11 on 2 cores;
+#: the Python loop's 6 ms is the issue's quiet-machine figure, 3 ms per robot).
 _COST = {
-    "compiled": "about 0.3 ms per period for both robots",
-    "python": "about 6 ms per period for both robots",
+    "compiled": "about 0.15 ms per period for both robots",
+    "python": "about 6-16 ms per period for both robots, 40-100x the compiled kernel's",
 }
 
 
