@@ -40,7 +40,8 @@ class MpcSettings:
         omega_max_radps: Limit on |omega| in [rad/s], at most the robot's; None = the robot's.
 
     Raises:
-        ConfigError: (key unprefixed) A count below 1, a weight or limit not positive, a shape mismatch.
+        ConfigError: (key unprefixed) A count below 1, a weight or limit not positive, a shape mismatch;
+            (key ``LF_SLQ_KERNEL``) that variable's value is not allowed, or asks for a kernel not built.
     """
 
     horizon: int
@@ -75,6 +76,9 @@ class MpcSettings:
         for key in ("v_max_mps", "omega_max_radps"):
             if getattr(self, key) is not None:
                 check_positive(key, getattr(self, key))
+        from methods.mpc.slq_kernel_path import slq_path
+
+        slq_path()  # LF_SLQ_KERNEL valid, and a kernel it insists on built: checked with the keys, not mid-trial
 
     def input_limits(self, max_linear_mps: float, max_angular_radps: float) -> tuple[float, float]:
         """The (|v| [m/s], |omega| [rad/s]) limits the MPC keeps: its own, or the robot's where unset.

@@ -81,6 +81,8 @@ def announce_path(path: str, why: str) -> str:
     """Print, once per process, which path SLQ MPC runs, why and what it costs (one line, stdout); return it."""
     if path == "compiled":
         line = f"method=mpc: compiled SLQ kernel (methods.mpc._slq_kernel), {_COST['compiled']}"
+    elif why == f"{PATH_VARIABLE}=python":
+        line = f"method=mpc: SLQ iterations in Python ({why}; same iterates), {_COST['python']}"
     else:
         fix = "rebuilds" if why.startswith("the compiled kernel is stale") else "with a C++17 compiler builds"
         line = (
