@@ -55,6 +55,6 @@ def test_bench_slq_period_both_robots(benchmark, monkeypatch, path):
         period()
     benchmark.group = "slq-period"
     benchmark.extra_info["path"] = path
-    benchmark.pedantic(period, rounds=300 if path == "compiled" else 60, iterations=1, warmup_rounds=2)
+    benchmark.pedantic(period, rounds=200, iterations=1, warmup_rounds=2)  # the same 200 periods on each path
     ee = state["poses"][0].to_world(kin.fk(state["q"][0]))
     assert np.linalg.norm(ee - group.mpcs[0].reference.sample(np.array([state["t"]]))[0]) < 0.02
