@@ -431,22 +431,25 @@ class SlqProblem {
 };
 
 // Several robots' periods in one call: robot i's problem from its inputs, results in order.
-py::list solve_all(const std::vector<SlqProblem*>& problems, const std::vector<Array>& x0, const std::vector<Array>& u_init,
-                   const std::vector<Array>& ref, const std::vector<int>& iterations, const std::vector<double>& lambdas,
-                   bool trace) {
+py::list solve_all(const std::vector<SlqProblem*>& problems, const std::vector<Array>& x0,
+                   const std::vector<Array>& u_init, const std::vector<Array>& ref, const std::vector<int>& iterations,
+                   const std::vector<double>& lambdas, bool trace) {
   const std::size_t r = problems.size();
   if (x0.size() != r || u_init.size() != r || ref.size() != r || iterations.size() != r || lambdas.size() != r) {
     throw std::invalid_argument("solve_all needs one x0, u_init, ref, iteration budget and lambda per problem");
   }
   py::list out;
-  for (std::size_t i = 0; i < r; ++i) out.append(problems[i]->solve(x0[i], u_init[i], ref[i], iterations[i], lambdas[i], trace));
+  for (std::size_t i = 0; i < r; ++i) {
+    out.append(problems[i]->solve(x0[i], u_init[i], ref[i], iterations[i], lambdas[i], trace));
+  }
   return out;
 }
 
 }  // namespace
 
 PYBIND11_MODULE(_slq_kernel, m) {
-  m.doc() = "The compiled SLQ iterations of methods.mpc.slq_mpc.SlqMpc (rollout, quadratisation, Riccati, line search).";
+  m.doc() = "The compiled SLQ iterations of methods.mpc.slq_mpc.SlqMpc (rollout, quadratisation, Riccati, line "
+            "search).";
   m.attr("SOURCE_SHA256") = SLQ_KERNEL_SOURCE_SHA256;
   py::class_<SlqProblem>(m, "SlqProblem")
       .def(py::init<double, const Eigen::Matrix<double, 5, 3>&, const Vec3&, const VecU&, const std::vector<double>&,
