@@ -32,6 +32,7 @@ from methods.conditions import (
     PoseSensor,
     condition_stream,
     draw_disturbances,
+    rod_spring_stiffness_npm,
 )
 from methods.errors import ConfigError
 from methods.robot_state import RobotCommand, RobotState, StepResult
@@ -179,6 +180,16 @@ def make_conditioned_backend(
     return ConditionedBackend(backend, levels, context, delay_commands=name != "hardware", disturbances=disturbances)
 
 
+def rod_stiffness_npm(name: str, sim_settings: Any, settings: ConditionSettings, seed: int) -> float:
+    """The stiffness [N/m] the rod force model takes for ``sim=name`` (`methods.conditions.rod_spring_force`).
+
+    PyBullet's own spring (``sim.rod_axial_stiffness_npm``) where it runs, else
+    ``conditions.rod_axial_stiffness_npm``; either times the trial's drawn stiffness factor.
+    """
+    nominal = getattr(sim_settings, "rod_axial_stiffness_npm", None) if name == "pybullet" else None
+    return rod_spring_stiffness_npm(settings.effective(), seed, nominal)
+
+
 def disturbed_pybullet_config(config: Any, disturbances: PhysicalDisturbances) -> Any:
     """PyBullet's settings (`PybulletConfig`) with this trial's payload and rod stiffness drawn."""
     return dataclasses.replace(
@@ -188,4 +199,7 @@ def disturbed_pybullet_config(config: Any, disturbances: PhysicalDisturbances) -
     )
 
 
-__all__ = ["ConditionedBackend", "conditions_from_config", "disturbed_pybullet_config", "make_conditioned_backend"]
+__all__ = [
+    "ConditionedBackend", "conditions_from_config", "disturbed_pybullet_config", "make_conditioned_backend",
+    "rod_stiffness_npm",
+]

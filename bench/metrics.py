@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from bench.step_record import StepRecord
+from methods.conditions.rod_spring_force import rod_spring_force_n
 
 
 def compute_metrics(
@@ -18,6 +19,7 @@ def compute_metrics(
     failure: str | None,
     wall_time_s: float,
     leader_slot: int = 0,
+    rod_stiffness_npm: float | None = None,
 ) -> dict[str, Any]:
     """Metrics of one trial; names carry units (DESIGN.md's contract).
 
@@ -29,6 +31,9 @@ def compute_metrics(
         wall_time_s: Wall time of the whole trial in [s].
         leader_slot: Robot (0 or 1) whose errors fill the leader's metrics at steps where no robot
             leads (SLQ MPC has no leader): the comparison puts the same robot in the same column.
+        rod_stiffness_npm: The load path's axial stiffness k in [N/m]; given, the rod force model
+            (`methods.conditions.rod_spring_force`) adds ``rod_spring_force_max_n`` (k max |Δl|,
+            the true Δl) and ``rod_spring_force_rms_n``, and ``rod_spring_stiffness_npm`` itself.
     """
     metrics: dict[str, Any] = {
         "reached_goal": failure is None and len(records) > 1,
@@ -60,6 +65,13 @@ def compute_metrics(
         "tracking_error_robot1_rms_m": _rms(per_robot[0]),
         "tracking_error_robot2_rms_m": _rms(per_robot[1]),
     }
+    if rod_stiffness_npm is not None:
+        force = rod_spring_force_n(err, rod_stiffness_npm)
+        metrics |= {
+            "rod_spring_force_max_n": float(np.max(np.abs(force))),
+            "rod_spring_force_rms_n": _rms(force),
+            "rod_spring_stiffness_npm": float(rod_stiffness_npm),
+        }
     for a in range(2):
         # SLQ MPC's own error, the paper's eq. (18): against r(t), the along-track lag included
         ref = [r.robots[a].reference_error_m for r in records if r.robots[a].ee_reference is not None]

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from bench.conditioned_backend import rod_stiffness_npm
 from bench.deferred_interrupt import deferred_interrupt
 from bench.metrics import compute_metrics
 from bench.step_record import RobotStepRecord, StepRecord
@@ -123,6 +124,7 @@ class Trial:
             failure=failure,
             wall_time_s=time.perf_counter() - wall_start,
             leader_slot=self.settings.leader_slot,
+            rod_stiffness_npm=rod_stiffness_npm(*self.config.sim, self.config.conditions, self.settings.seed),
         )
         metrics |= {"reach_radius_rho_d_m": self.reach_radius_m, "arm_reach_rho_l_m": self.reach.radius_m}
         if planned is not None:

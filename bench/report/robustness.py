@@ -2,10 +2,11 @@
 
 Reads one or more sweeps of ``experiment=robustness`` (one per world) and writes into ``OUT``:
 
-- ``robustness.md``: per world, method and scale the success rate, max |Δl|, the believed max |Δl|
-  and the follower's RMS tracking error (means over the seeds with 95 % percentile-bootstrap
-  intervals), and the table of breaking points: the smallest scale at which a method's success
-  falls below 90 % or its mean max |Δl| passes 1 cm;
+- ``robustness.md``: per world, method and scale the success rate, max |Δl|, the believed max |Δl|,
+  the follower's RMS tracking error and the largest rod force (``rod_spring_force_max_n``, the
+  load path's spring on the true Δl: `methods.conditions.rod_spring_force`) (means over the seeds
+  with 95 % percentile-bootstrap intervals), and the table of breaking points: the smallest scale
+  at which a method's success falls below 90 % or its mean max |Δl| passes 1 cm;
 - ``fig_robustness.png`` / ``.pdf``: max |Δl|, follower error and success rate against the scale,
   one row per world, with the bootstrap bands;
 - ``robustness.csv``: the per-trial rows it used (with ``conditions_scale``), so the report stands alone.
@@ -31,10 +32,12 @@ from bench.results_table import ResultsError, load_results
 #: The limits that define a method's breaking point.
 SUCCESS_FLOOR = 0.9
 LENGTH_CEILING_M = 0.01
+#: The metrics summarised: their column heading and the factor from the metric's unit to the heading's.
 METRICS = {
-    "load_length_error_max_m": "max |Δl| [mm]",
-    "believed_load_length_error_max_m": "believed max |Δl| [mm]",
-    "tracking_error_follower_rms_m": "follower RMS e [mm]",
+    "load_length_error_max_m": ("max |Δl| [mm]", 1e3),
+    "believed_load_length_error_max_m": ("believed max |Δl| [mm]", 1e3),
+    "tracking_error_follower_rms_m": ("follower RMS e [mm]", 1e3),
+    "rod_spring_force_max_n": ("rod force max [N]", 1.0),
 }
 METHOD_NAMES = {"png": "PNG", "rrt": "RRT sampling", "mpc": "SLQ MPC"}
 
@@ -105,13 +108,19 @@ def breaking_points(summary: pd.DataFrame) -> pd.DataFrame:
 
 
 def figure(summary: pd.DataFrame):
-    """Max |Δl|, follower error and success against the scale, one row of panels per world."""
+    """Max |Δl|, follower error and success against the scale, one row of panels per world.
+
+    The scales sit evenly on the x axis, each labelled with its value (they double from 0.5, and 0
+    has no place on a log axis): read the curves point by point, not as a function of a linear x.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     worlds = sorted(summary["scenario"].unique())
+    scales = sorted(float(x) for x in summary["conditions_scale"].unique())
+    position = {scale: i for i, scale in enumerate(scales)}
     panels = [("load_length_error_max_m", "max |Δl| [mm]", 1e3), ("tracking_error_follower_rms_m",
               "follower RMS e [mm]", 1e3), ("success", "success rate", 1.0)]
     fig, axes = plt.subplots(len(worlds), 3, figsize=(10, 2.6 * len(worlds)), squeeze=False, constrained_layout=True)
@@ -120,7 +129,7 @@ def figure(summary: pd.DataFrame):
             ax = axes[r][c]
             for method, group in summary[summary["scenario"] == world].groupby("method", sort=True):
                 g = group.sort_values("conditions_scale")
-                x = g["conditions_scale"].to_numpy(float)
+                x = [position[float(v)] for v in g["conditions_scale"]]
                 line, = ax.plot(x, g[key] * factor, marker="o", ms=3, label=METHOD_NAMES.get(method, method))
                 ax.fill_between(x, g[f"{key}_low"] * factor, g[f"{key}_high"] * factor, alpha=0.2,
                                 color=line.get_color())
@@ -130,7 +139,8 @@ def figure(summary: pd.DataFrame):
             if key == "success":
                 ax.axhline(SUCCESS_FLOOR, color="grey", lw=0.8, ls="--")
                 ax.set_ylim(-0.05, 1.05)
-            ax.set_xscale("symlog", linthresh=0.5)
+            ax.set_xticks(range(len(scales)), [f"{v:g}" for v in scales])
+            ax.set_xlim(-0.3, len(scales) - 0.7)
             ax.set_xlabel("conditions.scale")
             ax.set_ylabel(label)
             ax.set_title(world, fontsize=9)
@@ -153,13 +163,13 @@ def to_markdown(summary: pd.DataFrame, breaks: pd.DataFrame, dirs: list[Path], t
         scale = "-" if np.isnan(b["breaking_scale"]) else f"{b['breaking_scale']:g}"
         lines.append(f"| {b['scenario']} | {METHOD_NAMES.get(b['method'], b['method'])} | {scale} | {b['why']} |")
     lines += ["", "## Against the scale", ""]
-    head = "| world | method | scale | success | " + " | ".join(METRICS.values()) + " |"
+    head = "| world | method | scale | success | " + " | ".join(label for label, _ in METRICS.values()) + " |"
     lines += [head, "|:--|:--|--:|--:|" + "--:|" * len(METRICS)]
     for _, s in summary.iterrows():
         cells = [f"{s['success'] * s['trials']:.0f}/{s['trials']}"]
-        for key in METRICS:
-            cells.append("-" if np.isnan(s[key]) else
-                         f"{s[key] * 1e3:.3g} [{s[f'{key}_low'] * 1e3:.3g}, {s[f'{key}_high'] * 1e3:.3g}]")
+        for key, (_, f) in METRICS.items():
+            cells.append("-" if key not in s or np.isnan(s[key]) else
+                         f"{s[key] * f:.3g} [{s[f'{key}_low'] * f:.3g}, {s[f'{key}_high'] * f:.3g}]")
         lines.append(f"| {s['scenario']} | {METHOD_NAMES.get(s['method'], s['method'])} | {s['conditions_scale']:g} | "
                      + " | ".join(cells) + " |")
     paired = paired_with(table, "png")

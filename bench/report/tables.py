@@ -60,6 +60,7 @@ METRICS: tuple[TableMetric, ...] = (
     TableMetric("load_length_error_rms_m", "RMS Δl [mm]", r"RMS $\Delta l$ [mm]", 1e3),
     TableMetric("tracking_error_leader_rms_m", "leader RMS e [mm]", r"leader RMS $e$ [mm]", 1e3),
     TableMetric("tracking_error_follower_rms_m", "follower RMS e [mm]", r"follower RMS $e$ [mm]", 1e3),
+    TableMetric("rod_spring_force_max_n", "rod force max [N]", r"rod force max [N]"),
     TableMetric("duration_s", "time to goal [s]", r"time to goal [s]"),
     TableMetric("stop_events", "stops", r"stops"),
     TableMetric("control_time_mean_s", "control time [ms]", r"control [ms]", 1e3),

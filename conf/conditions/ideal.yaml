@@ -37,3 +37,8 @@ link_outage_s: 0.0            # and its length [s]; 0 = none (not scaled)
 wheel_friction_spread: 0.0    # relative std of each wheel's friction factor, in [0, 1)
 payload_mass_kg: 0.0          # largest extra mass on the rod [kg], drawn uniformly in [0, this]
 rod_stiffness_spread: 0.0     # relative std of the rod's axial stiffness factor, in [0, 1)
+
+# --- the rod force where no backend measures it (kinematic world, hardware): a linear spring along the rod,
+# force = stiffness * (true length - rod length), tension positive [N]; PyBullet measures its own (its
+# sim.rod_axial_stiffness_npm, the same estimate: XM430 servos at their default P gain, two arms in series).
+rod_axial_stiffness_npm: 200.0  # axial stiffness of the load path [N/m] (not scaled; rod_stiffness_spread draws around it)

@@ -20,6 +20,7 @@ from methods.conditions.link_channel import Delivered, LinkChannel, RadioMedium
 from methods.conditions.link_messages import FollowerStatus, LeaderMessage, leader_ee_ahead
 from methods.conditions.physical_disturbances import PhysicalDisturbances, draw_disturbances
 from methods.conditions.pose_sensor import PoseSensor
+from methods.conditions.rod_spring_force import rod_spring_force_n, rod_spring_stiffness_npm
 
 __all__ = [
     "STREAM_NAMES",
@@ -43,4 +44,6 @@ __all__ = [
     "follower_input",
     "hold_decision",
     "leader_ee_ahead",
+    "rod_spring_force_n",
+    "rod_spring_stiffness_npm",
 ]

@@ -55,7 +55,11 @@ class ConditionSettings:
         link_outage_s: Its duration in [s]; 0 for none (not scaled).
         wheel_friction_spread: Relative std of each wheel's friction factor (PyBullet).
         payload_mass_kg: Largest extra mass on the rod in [kg], drawn uniformly per trial (PyBullet).
-        rod_stiffness_spread: Relative std of the rod's axial stiffness factor (PyBullet).
+        rod_stiffness_spread: Relative std of the rod's axial stiffness factor (PyBullet; also the
+            rod force model's elsewhere).
+        rod_axial_stiffness_npm: Axial stiffness of the load path (arms, grippers, fixtures) in
+            [N/m] that turns the true rod-length error into the rod force where no backend
+            measures it (`methods.conditions.rod_spring_force`; not scaled).
     """
 
     name: str = "ideal"
@@ -81,6 +85,7 @@ class ConditionSettings:
     wheel_friction_spread: float = 0.0
     payload_mass_kg: float = 0.0
     rod_stiffness_spread: float = 0.0
+    rod_axial_stiffness_npm: float = 200.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -91,7 +96,9 @@ class ConditionSettings:
             "wheel_friction_spread", "payload_mass_kg", "rod_stiffness_spread",
         ):
             check_non_negative(key, getattr(self, key))
-        for key in ("bias_time_constant_s", "pose_rate_hz", "link_rate_hz", "link_timeout_s"):
+        for key in (
+            "bias_time_constant_s", "pose_rate_hz", "link_rate_hz", "link_timeout_s", "rod_axial_stiffness_npm",
+        ):
             check_positive(key, getattr(self, key))
         check_in_range("link_loss_rate", self.link_loss_rate, 0.0, 1.0)
         if not _finite(self.link_burst_length) or self.link_burst_length < 1.0:
@@ -142,6 +149,7 @@ class ConditionSettings:
             wheel_friction_spread=min(0.95, s * self.wheel_friction_spread),
             payload_mass_kg=s * self.payload_mass_kg,
             rod_stiffness_spread=min(0.95, s * self.rod_stiffness_spread),
+            rod_axial_stiffness_npm=self.rod_axial_stiffness_npm,
         )
 
 
@@ -170,6 +178,7 @@ class ConditionLevels:
     wheel_friction_spread: float
     payload_mass_kg: float
     rod_stiffness_spread: float
+    rod_axial_stiffness_npm: float
 
     def senses_ideally(self, dt_s: float) -> bool:
         """Whether the controllers see the backend's pose unchanged at every period of ``dt_s`` [s]."""
