@@ -43,6 +43,10 @@ def test_ideal_reproduces_the_committed_paper_figures_exactly(method, seed):
                 "tracking_error_follower_rms_m", "duration_s", "stop_events", "steps"):
         assert float(row[key]) == metrics[key], key
     assert not any(k.startswith(("link_", "believed_")) for k in metrics)  # nothing of the conditions is added
+    # the rod force model: the load path's 200 N/m spring on the ideal world's round-off
+    assert metrics["rod_spring_stiffness_npm"] == 200.0
+    assert metrics["rod_spring_force_max_n"] == pytest.approx(200.0 * metrics["load_length_error_max_m"], rel=1e-12)
+    assert metrics["rod_spring_force_max_n"] < 1e-9
 
 
 def test_lab_at_scale_zero_is_the_ideal_trial():
@@ -64,6 +68,9 @@ def test_lab_png_spreads_over_seeds_and_the_rod_feels_the_true_error():
     assert errors.std() > 1e-4  # a spread, not the ideal world's "± 0"
     assert all(m["believed_load_length_error_max_m"] > 0 and m["pose_error_max_m"] > 0 for m in runs)
     assert len({m["link_messages_lost"] for m in runs}) > 1
+    # the rod force follows the true error, seed by seed: k * max |Δl| (about 1 N at 5 mm)
+    forces = np.array([m["rod_spring_force_max_n"] for m in runs])
+    assert np.allclose(forces, 200.0 * errors, rtol=1e-12, atol=0.0) and forces.min() > 0.2
 
 
 def _sensing_errors(outcome, steps):

@@ -97,3 +97,16 @@ def test_every_run_records_its_provenance_and_leaves_no_empty_log(tmp_path):
         assert metrics[key], key
     assert metrics["python_version"].count(".") == 2 and metrics["platform"]
     assert not list(run.rglob("*.log"))  # Hydra's job logging would leave an empty __main__.log
+
+
+def test_rod_force_model_is_the_spring_on_the_true_length_error():
+    records = [_record(0, (0.0, 0.0)), _record(1, (0.0, 0.0), dl=0.003), _record(2, (0.0, 0.0), dl=-0.005)]
+    m = compute_metrics(records, load_length_m=0.65, dt_s=0.08, failure=None, wall_time_s=1.0, rod_stiffness_npm=200.0)
+    assert m["rod_spring_force_max_n"] == pytest.approx(1.0)  # 200 N/m * 5 mm, compressed
+    assert m["rod_spring_force_rms_n"] == pytest.approx(200.0 * math.sqrt((0.003**2 + 0.005**2) / 3))
+    assert m["rod_spring_stiffness_npm"] == 200.0
+    exact = compute_metrics(records[:1], load_length_m=0.65, dt_s=0.08, failure=None, wall_time_s=1.0,
+                            rod_stiffness_npm=200.0)
+    assert exact["rod_spring_force_max_n"] == 0.0
+    bare = compute_metrics(records, load_length_m=0.65, dt_s=0.08, failure=None, wall_time_s=1.0)
+    assert not any(k.startswith("rod_spring") for k in bare)
