@@ -128,24 +128,34 @@ class ConditionedBackend:
 
     def _sense(self, reading: StepResult, first: bool = False) -> StepResult:
         robots = []
+        believed = []
         for a, state in enumerate(reading.robots):
             sensor = self._sensors[a]
+            true = state.pose_true
             pose = sensor.reset(reading.time_s, state.pose) if first else sensor.measure(reading.time_s, state.pose)
-            robots.append(RobotState(pose, state.pose_true, state.joints, state.ee_position, state.v, state.omega))
-            miss = math.hypot(pose.x - state.pose_true.x, pose.y - state.pose_true.y)
-            self._pose_err_max = max(self._pose_err_max, miss)
-        # where each robot believes its end effector is: the true one carried by the sensing error
-        # (sensed pose * true pose^-1); the arm's own reach in its base frame is what it is
-        believed = [
-            robots[a].pose.to_world(state.pose_true.to_base(state.ee_position))
-            for a, state in enumerate(reading.robots)
-        ]
-        belief_error = float(np.linalg.norm(believed[0] - believed[1])) - self._context.load_length_m
+            robots.append(RobotState(pose, true, state.joints, state.ee_position, state.v, state.omega))
+            miss = math.hypot(pose.x - true.x, pose.y - true.y)
+            if miss > self._pose_err_max:
+                self._pose_err_max = miss
+            # where the robot believes its end effector is: the true one carried by the sensing error
+            # (sensed pose * true pose^-1); the arm's own reach in its base frame is what it is.
+            # Pose2D.to_base then to_world, in scalars (the same operations in the same order)
+            ee = state.ee_position
+            c, s = math.cos(true.theta), math.sin(true.theta)
+            dx, dy = float(ee[0]) - true.x, float(ee[1]) - true.y
+            bx, by = c * dx + s * dy, -s * dx + c * dy
+            c, s = math.cos(pose.theta), math.sin(pose.theta)
+            believed.append((pose.x + c * bx - s * by, pose.y + s * bx + c * by, float(ee[2])))
+        (x0, y0, z0), (x1, y1, z1) = believed
+        gap = np.array((x0 - x1, y0 - y1, z0 - z1))
+        belief_error = math.sqrt(gap.dot(gap)) - self._context.load_length_m  # np.linalg.norm's own sum
         if not first:
-            self._belief_max = max(self._belief_max, abs(belief_error))
+            if abs(belief_error) > self._belief_max:
+                self._belief_max = abs(belief_error)
             self._belief_sq += belief_error * belief_error
             self._n += 1
-        signals = dict(reading.signals) | {"believed_load_length_error_m": belief_error}
+        signals = dict(reading.signals)
+        signals["believed_load_length_error_m"] = belief_error
         return StepResult(reading.time_s, (robots[0], robots[1]), signals, reading.failure)
 
 

@@ -39,6 +39,7 @@ class DelayCompensation:
         self.dt_s = float(dt_s)
         self.drive_accel = drive_accel
         self.joint_step_rad = np.asarray(joint_step_rad, dtype=float)
+        self._joint_step_low = -self.joint_step_rad
         self._line: deque[Sequence[RobotCommand]] = deque()
 
     def reset(self, idle: Sequence[RobotCommand]) -> None:
@@ -60,6 +61,7 @@ class DelayCompensation:
             x, y, theta = state.pose.x, state.pose.y, state.pose.theta
             vel = (state.v, state.omega)
             q = np.asarray(state.joints, dtype=float)
+            low, high = self._joint_step_low, self.joint_step_rad
             for commands in self._line:
                 cmd = (commands[a].v, commands[a].omega)
                 if self.drive_accel is None:
@@ -70,7 +72,7 @@ class DelayCompensation:
                 x, y, theta = _arc(x, y, theta, v_mean, w_mean, self.dt_s)
                 vel = _velocity_after(vel, cmd, self.dt_s, self.drive_accel)
                 step = np.asarray(commands[a].joints, dtype=float) - q
-                q = q + np.minimum(np.maximum(step, -self.joint_step_rad), self.joint_step_rad)
+                q = q + np.minimum(np.maximum(step, low), high)
             robots.append(RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, q, state.ee_position, *vel))
         ahead_s = reading.time_s + self.steps * self.dt_s
         return StepResult(ahead_s, (robots[0], robots[1]), reading.signals, reading.failure)
@@ -92,6 +94,6 @@ def _velocity_after(
     """(v, omega) at the end of a period that ramps from ``measured`` toward ``command``."""
     if accel is None:
         return command
-    return tuple(  # type: ignore[return-value]
-        float(np.clip(c, m - a * dt_s, m + a * dt_s)) for m, c, a in zip(measured, command, accel, strict=True)
-    )
+    (v, w), (v_cmd, w_cmd), (a_v, a_w) = measured, command, accel
+    # np.clip's bounds in scalars (the same values: a clip is exact)
+    return min(max(v_cmd, v - a_v * dt_s), v + a_v * dt_s), min(max(w_cmd, w - a_w * dt_s), w + a_w * dt_s)

@@ -40,12 +40,22 @@ class GilbertElliottChannel:
         # start from the stationary law so the first messages are as likely lost as any others
         stationary_bad = self.fail / (self.fail + self.recover) if self.fail + self.recover > 0 else 0.0
         self.bad = bool(self.loss_rate > 0.0 and rng.random() < stationary_bad)
+        self._uniforms: list[float] = []
+        self._next = 0
 
     def lost(self) -> bool:
         """Whether the next message is lost (advances the channel by one message)."""
         if self.loss_rate == 0.0:
             return False
         lost = self.bad
-        u = self.rng.random()
+        i = self._next
+        if i >= len(self._uniforms):  # drawn in blocks: the same numbers as one by one
+            self._uniforms, i = self.rng.random(_BLOCK).tolist(), 0
+        self._next = i + 1
+        u = self._uniforms[i]
         self.bad = (u >= self.recover) if self.bad else (u < self.fail)
         return lost
+
+
+#: Uniforms drawn from the channel's stream at a time.
+_BLOCK = 256

@@ -31,8 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, NamedTuple, TypeVar
 
 import numpy as np
 
@@ -45,8 +44,7 @@ from methods.sync.sync_policy import SyncDecision
 Payload = TypeVar("Payload")
 
 
-@dataclass(frozen=True)
-class LinkView(Generic[Payload]):
+class LinkView(NamedTuple, Generic[Payload]):
     """What one robot knows of the other at a moment.
 
     Attributes:
@@ -200,8 +198,7 @@ def hold_decision(decision: SyncDecision) -> SyncDecision:
     return dataclasses.replace(decision, stopped=(True, True), advanced=False)
 
 
-@dataclass(frozen=True)
-class FollowerInput:
+class FollowerInput(NamedTuple):
     """What the follower acts on in a period, from the newest leader message it holds.
 
     Attributes:

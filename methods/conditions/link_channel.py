@@ -11,8 +11,7 @@ sequence number, as a ROS 2 subscriber with depth 1 and ``KEEP_LAST`` does.
 from __future__ import annotations
 
 import heapq
-from dataclasses import dataclass
-from typing import Generic, TypeVar
+from typing import Generic, NamedTuple, TypeVar
 
 import numpy as np
 
@@ -21,8 +20,7 @@ from methods.conditions.gilbert_elliott_channel import GilbertElliottChannel
 Payload = TypeVar("Payload")
 
 
-@dataclass(frozen=True)
-class Delivered(Generic[Payload]):
+class Delivered(NamedTuple, Generic[Payload]):
     """A message as the receiver holds it.
 
     Attributes:
@@ -84,6 +82,8 @@ class LinkChannel(Generic[Payload]):
         self.lost = 0
         self.delivered = 0
         self.max_latency_s = 0.0
+        self._jitters: list[float] = []
+        self._next_jitter = 0
 
     def send(self, sent_s: float, payload: Payload) -> bool:
         """Send ``payload`` at ``sent_s`` [s]; return whether it will arrive."""
@@ -92,17 +92,32 @@ class LinkChannel(Generic[Payload]):
         if self.medium.lost(sent_s):
             self.lost += 1
             return False
-        latency = self.delay_s + (self.rng.exponential(self.jitter_s) if self.jitter_s > 0.0 else 0.0)
+        latency = self.delay_s + (self._jitter() if self.jitter_s > 0.0 else 0.0)
         arrival = sent_s + latency
         heapq.heappush(self._in_flight, (arrival, seq, Delivered(seq, sent_s, arrival, payload)))
         return True
 
+    def _jitter(self) -> float:
+        """The next exponential extra latency [s], drawn in blocks (the same numbers as one by one)."""
+        i = self._next_jitter
+        if i >= len(self._jitters):
+            self._jitters, i = self.rng.exponential(self.jitter_s, _BLOCK).tolist(), 0
+        self._next_jitter = i + 1
+        return self._jitters[i]
+
     def newest(self, now_s: float) -> Delivered[Payload] | None:
         """The newest message (by sequence number) that has arrived by ``now_s`` [s], or None."""
-        while self._in_flight and self._in_flight[0][0] <= now_s:
-            _, _, message = heapq.heappop(self._in_flight)
+        in_flight = self._in_flight
+        while in_flight and in_flight[0][0] <= now_s:
+            _, _, message = heapq.heappop(in_flight)
             self.delivered += 1
-            self.max_latency_s = max(self.max_latency_s, message.arrived_s - message.sent_s)
+            latency = message.arrived_s - message.sent_s
+            if latency > self.max_latency_s:
+                self.max_latency_s = latency
             if self._newest is None or message.seq > self._newest.seq:
                 self._newest = message
         return self._newest
+
+
+#: Latencies drawn from a direction's stream at a time.
+_BLOCK = 256

@@ -35,12 +35,16 @@ class PoseSensor:
         self.dt_s = float(dt_s)
         self.rng = rng
         self.ideal = levels.senses_ideally(dt_s)
-        self._sigma = np.array([levels.pose_noise_m, levels.pose_noise_m, levels.heading_noise_rad])
-        self._bias_sigma = np.array([levels.pose_bias_m, levels.pose_bias_m, levels.heading_bias_rad])
-        self._bias = np.zeros(3)
-        self._has_bias = bool(np.any(self._bias_sigma))
-        self._has_noise = bool(np.any(self._sigma))
+        # scalars, not arrays: a sample is a handful of float operations (the same ones, in the same order)
+        self._sigma = (levels.pose_noise_m, levels.pose_noise_m, levels.heading_noise_rad)
+        self._bias_sigma = (levels.pose_bias_m, levels.pose_bias_m, levels.heading_bias_rad)
+        self._bias = (0.0, 0.0, 0.0)
+        self._has_bias = any(self._bias_sigma)
+        self._has_noise = any(self._sigma)
+        self._holds = levels.pose_between_samples == "hold"
         self._normals: list[float] = []
+        self._next_normal = 0
+        self._decay = (-1.0, 0.0, 0.0)  # (interval [s], its decay factor, its innovation gain)
         self._next_sample_s = 0.0
         self._last_sample_s = 0.0
         self._sample: Pose2D | None = None
@@ -49,8 +53,12 @@ class PoseSensor:
 
     def reset(self, time_s: float, pose: Pose2D) -> Pose2D:
         """Start over at ``time_s`` [s]: the bias from its stationary law, then the first sample."""
-        self._normals = []
-        self._bias = self._bias_sigma * np.array(self._draw()) if self._has_bias else np.zeros(3)
+        self._normals, self._next_normal = [], 0
+        if self._has_bias:
+            n0, n1, n2 = self._draw()
+            self._bias = (self._bias_sigma[0] * n0, self._bias_sigma[1] * n1, self._bias_sigma[2] * n2)
+        else:
+            self._bias = (0.0, 0.0, 0.0)
         self._sample = None
         self.samples = 0
         self._next_sample_s = time_s
@@ -64,30 +72,33 @@ class PoseSensor:
         # a sample is due when its time has come (half a period of slack against round-off in time_s)
         if self._sample is None or time_s >= self._next_sample_s - 0.5 * self.dt_s:
             self._take_sample(time_s, pose)
-        assert self._sample is not None and self._pose_at_sample is not None
-        if self.levels.pose_between_samples == "hold" or pose is self._pose_at_sample:
-            return self._sample
-        return _compose(_compose(self._sample, _inverse(self._pose_at_sample)), pose)
+        sample, at_sample = self._sample, self._pose_at_sample
+        if self._holds or pose is at_sample:
+            return sample  # type: ignore[return-value]
+        return _compose(_compose(sample, _inverse(at_sample)), pose)  # type: ignore[arg-type]
 
     @property
     def bias(self) -> np.ndarray:
         """The bias now (x [m], y [m], heading [rad])."""
-        return self._bias.copy()
+        return np.array(self._bias)
 
     def _take_sample(self, time_s: float, pose: Pose2D) -> None:
         elapsed = time_s - self._last_sample_s
         bx, by, bt = self._bias
         if self._has_bias and elapsed > 0.0:
-            a = math.exp(-elapsed / self.levels.bias_time_constant_s)
-            gain = math.sqrt(1.0 - a * a)
-            n = self._draw()
+            if elapsed != self._decay[0]:  # the same interval as the last sample's: the same factors
+                a = math.exp(-elapsed / self.levels.bias_time_constant_s)
+                self._decay = (elapsed, a, math.sqrt(1.0 - a * a))
+            _, a, gain = self._decay
+            n0, n1, n2 = self._draw()
             sp, sh = self._bias_sigma[0], self._bias_sigma[2]
-            bx, by, bt = a * bx + gain * sp * n[0], a * by + gain * sp * n[1], a * bt + gain * sh * n[2]
-            self._bias = np.array([bx, by, bt])
+            bx, by, bt = a * bx + gain * sp * n0, a * by + gain * sp * n1, a * bt + gain * sh * n2
+            self._bias = (bx, by, bt)
         ex, ey, et = bx, by, bt
         if self._has_noise:
-            n = self._draw()
-            ex, ey, et = ex + self._sigma[0] * n[0], ey + self._sigma[1] * n[1], et + self._sigma[2] * n[2]
+            n0, n1, n2 = self._draw()
+            sx, sy, st = self._sigma
+            ex, ey, et = ex + sx * n0, ey + sy * n1, et + st * n2
         self._sample = Pose2D(pose.x + ex, pose.y + ey, wrap_angle(pose.theta + et))
         self._pose_at_sample = pose
         self._last_sample_s = time_s
@@ -96,9 +107,15 @@ class PoseSensor:
 
     def _draw(self) -> list[float]:
         """Three standard normals, drawn from the stream in blocks (the same numbers as one by one)."""
-        if len(self._normals) < 3:
-            self._normals = self.rng.standard_normal(3 * 256).tolist()[::-1]
-        return [self._normals.pop(), self._normals.pop(), self._normals.pop()]
+        i = self._next_normal
+        if i + 3 > len(self._normals):
+            self._normals, i = self.rng.standard_normal(_BLOCK).tolist(), 0
+        self._next_normal = i + 3
+        return self._normals[i : i + 3]
+
+
+#: Normals drawn from the stream at a time (a multiple of 3: none is left over between blocks).
+_BLOCK = 3 * 256
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from methods.conditions import FollowerStatus, LeaderMessage, follower_input, hold_decision
 from methods.control.leader_follower_controller import LeaderFollowerController
 from methods.control.trial_controller import Observation
 from methods.robot_state import RobotCommand
@@ -41,8 +42,6 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
 
     def commands(self, observation: Observation) -> list[RobotCommand]:
         """The leader solves and sends; the follower uses what it has."""
-        from methods.conditions import LeaderMessage, follower_input
-
         link, dt, t = self.link, self.dt_s, self._now
         new_leader = self.selector.leader_index(self.decision.targets)
         if new_leader != self.leader:
@@ -98,8 +97,6 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
 
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The follower reports; the leader decides from what reached it, or waits (a hold)."""
-        from methods.conditions import FollowerStatus, hold_decision
-
         self._now = observation.time_s  # the link's clock (the controllers' observation may be carried ahead)
         self._commanded = False
         if first:
