@@ -39,7 +39,8 @@ class DelayCompensation:
         self.dt_s = float(dt_s)
         self.drive_accel = drive_accel
         self.joint_step_rad = np.asarray(joint_step_rad, dtype=float)
-        self._joint_step_low = -self.joint_step_rad
+        self._joint_step_low = (-self.joint_step_rad).tolist()
+        self._joint_step_high = self.joint_step_rad.tolist()
         self._line: deque[Sequence[RobotCommand]] = deque()
 
     def reset(self, idle: Sequence[RobotCommand]) -> None:
@@ -57,13 +58,14 @@ class DelayCompensation:
         if not self.steps:
             return reading
         robots = []
+        low, high = self._joint_step_low, self._joint_step_high
         for a, state in enumerate(reading.robots):
             x, y, theta = state.pose.x, state.pose.y, state.pose.theta
             vel = (state.v, state.omega)
-            q = np.asarray(state.joints, dtype=float)
-            low, high = self._joint_step_low, self.joint_step_rad
+            q = np.asarray(state.joints, dtype=float).tolist()
             for commands in self._line:
-                cmd = (commands[a].v, commands[a].omega)
+                command = commands[a]
+                cmd = (command.v, command.omega)
                 if self.drive_accel is None:
                     v_mean, w_mean = cmd
                 else:  # the mean of the ramp over the period, as DriveModel.predict takes it
@@ -71,9 +73,11 @@ class DelayCompensation:
                     w_mean = mean_rate_limited(vel[1], cmd[1], self.drive_accel[1], self.dt_s)
                 x, y, theta = _arc(x, y, theta, v_mean, w_mean, self.dt_s)
                 vel = _velocity_after(vel, cmd, self.dt_s, self.drive_accel)
-                step = np.asarray(commands[a].joints, dtype=float) - q
-                q = q + np.minimum(np.maximum(step, low), high)
-            robots.append(RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, q, state.ee_position, *vel))
+                # each joint toward its target within its rate limit (np.minimum/np.maximum, in scalars)
+                target = np.asarray(command.joints, dtype=float).tolist()
+                q = [qi + min(max(ti - qi, lo), hi) for qi, ti, lo, hi in zip(q, target, low, high, strict=True)]
+            pose = Pose2D(x, y, wrap_angle(theta))
+            robots.append(RobotState(pose, state.pose_true, np.array(q), state.ee_position, *vel))
         ahead_s = reading.time_s + self.steps * self.dt_s
         return StepResult(ahead_s, (robots[0], robots[1]), reading.signals, reading.failure)
 
