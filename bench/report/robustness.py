@@ -32,6 +32,8 @@ from bench.results_table import ResultsError, load_results
 #: The limits that define a method's breaking point.
 SUCCESS_FLOOR = 0.9
 LENGTH_CEILING_M = 0.01
+#: Where the figure's max |Δl| axis stops [mm]: an ideal world's round-off (1e-13 mm) is drawn there as ▼.
+LENGTH_FLOOR_MM = 0.1
 #: The metrics summarised: their column heading and the factor from the metric's unit to the heading's.
 METRICS = {
     "load_length_error_max_m": ("max |Δl| [mm]", 1e3),
@@ -112,6 +114,7 @@ def figure(summary: pd.DataFrame):
 
     The scales sit evenly on the x axis, each labelled with its value (they double from 0.5, and 0
     has no place on a log axis): read the curves point by point, not as a function of a linear x.
+    A max |Δl| below `LENGTH_FLOOR_MM` (the ideal world's round-off) is drawn on the floor as ▼.
     """
     import matplotlib
 
@@ -127,15 +130,22 @@ def figure(summary: pd.DataFrame):
     for r, world in enumerate(worlds):
         for c, (key, label, factor) in enumerate(panels):
             ax = axes[r][c]
+            floor = LENGTH_FLOOR_MM if key == "load_length_error_max_m" else -np.inf
             for method, group in summary[summary["scenario"] == world].groupby("method", sort=True):
                 g = group.sort_values("conditions_scale")
-                x = [position[float(v)] for v in g["conditions_scale"]]
-                line, = ax.plot(x, g[key] * factor, marker="o", ms=3, label=METHOD_NAMES.get(method, method))
-                ax.fill_between(x, g[f"{key}_low"] * factor, g[f"{key}_high"] * factor, alpha=0.2,
-                                color=line.get_color())
+                x = np.array([position[float(v)] for v in g["conditions_scale"]])
+                y = np.maximum(g[key].to_numpy(float) * factor, floor)
+                line, = ax.plot(x, y, marker="o", ms=3, label=METHOD_NAMES.get(method, method))
+                ax.fill_between(x, np.maximum(g[f"{key}_low"] * factor, floor),
+                                np.maximum(g[f"{key}_high"] * factor, floor), alpha=0.2, color=line.get_color())
+                below = g[key].to_numpy(float) * factor < floor
+                ax.plot(x[below], y[below], ls="none", marker="v", ms=6, color=line.get_color())
             if key == "load_length_error_max_m":
                 ax.axhline(LENGTH_CEILING_M * 1e3, color="grey", lw=0.8, ls="--")
                 ax.set_yscale("log")
+                ax.set_ylim(bottom=0.5 * LENGTH_FLOOR_MM)
+                ax.text(0.02, 0.02, f"▼ below {LENGTH_FLOOR_MM:g} mm (round-off)", transform=ax.transAxes, fontsize=7,
+                        va="bottom")
             if key == "success":
                 ax.axhline(SUCCESS_FLOOR, color="grey", lw=0.8, ls="--")
                 ax.set_ylim(-0.05, 1.05)
@@ -144,7 +154,7 @@ def figure(summary: pd.DataFrame):
             ax.set_xlabel("conditions.scale")
             ax.set_ylabel(label)
             ax.set_title(world, fontsize=9)
-    axes[0][0].legend(fontsize=8)
+    axes[0][1].legend(fontsize=8, loc="upper left")
     return fig
 
 

@@ -2,8 +2,10 @@
 
 Both trials are run alternately in the same process, so load on the machine hits both alike. The
 figure that matters is the wall time per control step (a lab trial also takes more steps: it
-stops more often), printed as a ratio next to the ratio of whole trials. Run with
-``pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s``; no assertion on time.
+stops more often), printed as a ratio next to the ratio of whole trials, and the same two ratios
+in CPU time (``time.process_time``: on a shared machine the time the process was not running is
+left out). Run with ``pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s``; no
+assertion on time.
 """
 
 import statistics
@@ -29,27 +31,34 @@ def test_kinematic_trial_under_conditions(benchmark, conditions):
 
 
 def _alternating_pairs(rounds: int) -> dict[str, float]:
-    per_step = {"ideal": [], "lab": []}
-    whole = {"ideal": [], "lab": []}
+    times = {(clock, kind, c): [] for clock in ("wall", "cpu") for kind in ("step", "trial") for c in ("ideal", "lab")}
     for _ in range(rounds):
         for conditions in ("ideal", "lab"):
             trial = _trial(conditions)
-            tic = time.perf_counter()
+            tic, cpu = time.perf_counter(), time.process_time()
             outcome = trial.run()
-            wall = time.perf_counter() - tic
+            spent = {"wall": time.perf_counter() - tic, "cpu": time.process_time() - cpu}
             assert outcome.metrics["reached_goal"], outcome.metrics["failure"]
-            whole[conditions].append(wall)
-            per_step[conditions].append(wall / outcome.metrics["steps"])
+            for clock, value in spent.items():
+                times[clock, "trial", conditions].append(value)
+                times[clock, "step", conditions].append(value / outcome.metrics["steps"])
+
+    def ratio(clock: str, kind: str) -> float:
+        return statistics.median(times[clock, kind, "lab"]) / statistics.median(times[clock, kind, "ideal"])
+
     return {
-        "per_step": statistics.median(per_step["lab"]) / statistics.median(per_step["ideal"]),
-        "whole_trial": statistics.median(whole["lab"]) / statistics.median(whole["ideal"]),
+        "per_step": ratio("wall", "step"),
+        "whole_trial": ratio("wall", "trial"),
+        "cpu_per_step": ratio("cpu", "step"),
+        "cpu_whole_trial": ratio("cpu", "trial"),
     }
 
 
 def test_lab_over_ideal_ratio(benchmark, request):
-    rounds = 5 if request.config.getoption("--benchmark-only", default=False) else 1
+    rounds = 9 if request.config.getoption("--benchmark-only", default=False) else 1
     ratios = benchmark.pedantic(_alternating_pairs, args=(rounds,), rounds=1, iterations=1)
     benchmark.extra_info |= ratios
     print(f"\nconditions=lab / ideal, kinematic PNG trial, median of {rounds} alternating pairs: "
-          f"per step {ratios['per_step']:.3f}, whole trial {ratios['whole_trial']:.3f}")
-    assert ratios["per_step"] > 0 and ratios["whole_trial"] > 0
+          f"per step {ratios['per_step']:.3f}, whole trial {ratios['whole_trial']:.3f} (wall); "
+          f"per step {ratios['cpu_per_step']:.3f}, whole trial {ratios['cpu_whole_trial']:.3f} (CPU)")
+    assert all(value > 0 for value in ratios.values())
