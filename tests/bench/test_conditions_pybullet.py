@@ -35,3 +35,13 @@ def test_the_payload_loads_the_fixtures():
     assert 0.0 < loaded["payload_mass_kg"] <= 0.2 and "payload_mass_kg" not in nominal
     extra_weight_n = loaded["payload_mass_kg"] * 9.81 / 2  # per fixture
     assert loaded["fixture_force_rms_n"] > nominal["fixture_force_rms_n"] + 0.5 * extra_weight_n
+
+
+def test_the_rod_force_model_takes_pybullets_drawn_spring(field_png):
+    # the model's k is PyBullet's own spring (sim.rod_axial_stiffness_npm = 200 N/m) with the trial's draw
+    assert field_png["rod_spring_stiffness_npm"] == pytest.approx(200.0 * field_png["rod_stiffness_factor"])
+    assert field_png["rod_spring_force_max_n"] == pytest.approx(
+        field_png["rod_spring_stiffness_npm"] * field_png["load_length_error_max_m"])
+    # its static part of the measured force: the same order (the damper and the dynamics add to the measured)
+    assert 0.3 * field_png["rod_axial_force_max_n"] < field_png["rod_spring_force_max_n"]
+    assert field_png["rod_spring_force_max_n"] < 3.0 * field_png["rod_axial_force_max_n"]
