@@ -9,7 +9,7 @@ acknowledgement) and whether it is holding.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -18,8 +18,7 @@ from methods.sync.sync_policy import SyncDecision
 from methods.unicycle import integrate_unicycle
 
 
-@dataclass(frozen=True)
-class LeaderMessage:
+class LeaderMessage(NamedTuple):
     """The leader's word for one period.
 
     Attributes:
@@ -41,8 +40,7 @@ class LeaderMessage:
     decision: SyncDecision
 
 
-@dataclass(frozen=True)
-class FollowerStatus:
+class FollowerStatus(NamedTuple):
     """The follower's word back, after a period.
 
     Attributes:
