@@ -100,6 +100,8 @@ class DesiredCurves:
         self.formation = formation
         self.height_m = float(height_m)
         self.waypoint_s = np.asarray(waypoint_s, dtype=float)
+        self._length_m = float(centre.length_m)  # a SegmentPath sums its pieces on each call
+        self._offsets = [(float(bx), float(by)) for bx, by in formation.offset_body()]
         n = max(2, math.ceil(centre.length_m / COARSE_STEP_M) + 1)
         self._coarse_s = np.linspace(0.0, centre.length_m, n)
         self._coarse = self.points(self._coarse_s)
@@ -107,13 +109,29 @@ class DesiredCurves:
     @property
     def length_m(self) -> float:
         """Arc length of the load-centre path in [m]."""
-        return float(self.centre.length_m)
+        return self._length_m
 
     def points(self, s: np.ndarray) -> np.ndarray:
         """(2, n, 3) desired points of robot1 and robot2 at load-centre arc lengths ``s`` [m]."""
         s = np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, self.length_m)
         ends = self.formation.end_points(self.centre.sample(s))
         return np.concatenate([ends, np.full((2, s.size, 1), self.height_m)], axis=2)
+
+    def robot_points(self, robot: int, s: np.ndarray) -> np.ndarray:
+        """(n, 3) desired points of ``robot`` alone at load-centre arc lengths ``s`` [m] (``points()[robot]``).
+
+        The same arithmetic as `Formation.end_points` for that end only: a projection's refining
+        rounds need one robot's curve, not both.
+        """
+        s = np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, self._length_m)
+        poses = self.centre.sample(s)
+        c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        bx, by = self._offsets[robot]
+        out = np.empty((s.size, 3))
+        out[:, 0] = poses[:, 0] + c * bx - sn * by
+        out[:, 1] = poses[:, 1] + sn * bx + c * by
+        out[:, 2] = self.height_m
+        return out
 
     def tangents(self, robot: int, s: np.ndarray) -> np.ndarray:
         """(n, 2) unit direction of travel of ``robot``'s curve at load-centre arc lengths ``s``."""
@@ -152,32 +170,52 @@ class DesiredCurves:
         i1 = min(self._coarse_s.size, int(np.searchsorted(self._coarse_s, s_hi, side="left")) + 1)
         s = np.clip(self._coarse_s[i0:i1], s_lo, s_hi)
         pts = self._coarse[robot, i0:i1]
-        best_s, _, _ = _nearest_on_chords(s, pts, q, axes)
+        best_s = _nearest_on_chords(s, pts[:, :axes], q)
         step = float(s[1] - s[0]) if s.size > 1 else 0.0
         for _ in range(REFINE_ROUNDS):
             if step <= 0.0:
                 break
-            s = np.linspace(max(s_lo, best_s - step), min(s_hi, best_s + step), REFINE_SAMPLES)
-            pts = self.points(s)[robot]
-            best_s, _, _ = _nearest_on_chords(s, pts, q, axes)
+            s = _linspace(max(s_lo, best_s - step), min(s_hi, best_s + step))
+            best_s = _nearest_on_chords(s, self.robot_points(robot, s)[:, :axes], q)
             step = float(s[1] - s[0])
-        point = self.points(np.array([best_s]))[robot, 0]  # on the curve itself, not on a chord
+        point = self.robot_points(robot, np.array([best_s]))[0]  # on the curve itself, not on a chord
         return CurveProjection(point, best_s, float(np.linalg.norm(point[:axes] - q)))
 
 
-def _nearest_on_chords(s: np.ndarray, pts: np.ndarray, q: np.ndarray, axes: int) -> tuple[float, np.ndarray, float]:
-    """Nearest point to ``q`` on the chords between consecutive samples: (s, point, distance)."""
+#: 0, 1, ..., REFINE_SAMPLES - 1, the ramp `_linspace` scales.
+_RAMP = np.arange(REFINE_SAMPLES, dtype=float)
+_RAMP.setflags(write=False)
+
+
+def _linspace(lo: float, hi: float) -> np.ndarray:
+    """``np.linspace(lo, hi, REFINE_SAMPLES)`` with the same arithmetic, without its argument handling."""
+    div = REFINE_SAMPLES - 1
+    step = (hi - lo) / div
+    y = _RAMP * step if step != 0 else _RAMP / div * (hi - lo)
+    y += lo
+    y[-1] = hi
+    return y
+
+
+def _nearest_on_chords(s: np.ndarray, pts: np.ndarray, q: np.ndarray) -> float:
+    """Arc length of the nearest point to ``q`` on the chords between consecutive samples ``pts``.
+
+    ``pts`` holds only the coordinates the distance is measured on (as many as ``q``).
+    """
     if s.size == 1:
-        return float(s[0]), pts[0].copy(), float(np.linalg.norm(pts[0, :axes] - q))
-    a, d = pts[:-1], np.diff(pts, axis=0)
-    da = d[:, :axes]
-    len_sq = np.einsum("ij,ij->i", da, da)
-    along = np.einsum("ij,ij->i", q - a[:, :axes], da)
-    t = np.clip(np.divide(along, len_sq, out=np.zeros_like(along), where=len_sq > 0), 0.0, 1.0)
-    feet = a + t[:, None] * d
-    dist = np.linalg.norm(feet[:, :axes] - q, axis=1)
-    k = int(np.argmin(dist))
-    return float(s[k] + t[k] * (s[k + 1] - s[k])), feet[k].copy(), float(dist[k])
+        return float(s[0])
+    a = pts[:-1]
+    d = pts[1:] - a
+    len_sq = np.einsum("ij,ij->i", d, d)
+    along = np.einsum("ij,ij->i", q - a, d)
+    if len_sq.all():  # no repeated sample: the division needs no guard
+        t = along / len_sq
+    else:
+        t = np.divide(along, len_sq, out=np.zeros_like(along), where=len_sq > 0)
+    t = np.minimum(np.maximum(t, 0.0), 1.0)
+    gap = a + t[:, None] * d - q
+    k = int(np.argmin(np.sqrt(np.add.reduce(gap * gap, axis=1))))  # np.linalg.norm's arithmetic
+    return float(s[k] + t[k] * (s[k + 1] - s[k]))
 
 
 class CurveView:

@@ -108,19 +108,32 @@ class SegmentPath:
             (n, 4) rows (x [m], y [m], heading [rad], signed curvature [1/m]); at a joint
             between two pieces the later piece's curvature is reported.
         """
-        s = np.asarray(s, dtype=float)
-        out = np.empty((s.size, 4))
-        done = np.zeros(s.size, dtype=bool)
-        for i, (seg, (s0, x, y, h)) in enumerate(zip(self.segments, self._piece_starts, strict=True)):
-            last = i == len(self.segments) - 1
-            end = s0 + seg.length_m
-            mask = ~done & ((s <= end) if last else (s < end))
-            if np.any(mask):
-                out[mask] = _along(seg, x, y, h, s[mask] - s0)
-                done |= mask
-        if not np.all(done):
+        s = np.asarray(s, dtype=float).reshape(-1)
+        ends = self._piece_ends
+        if not (s <= ends[-1]).all():  # NaN fails too
             raise ValueError("arc lengths beyond the path's end")
+        if s.size == 0:
+            return np.empty((0, 4))
+        # each sample belongs to the first piece whose end lies beyond it (the last piece keeps its end)
+        piece = np.searchsorted(ends[:-1], s, side="right")
+        first, final = int(piece.min()), int(piece.max())
+        if first == final:  # the usual case: every sample on one piece
+            s0, x, y, h = self._piece_starts[first]
+            return _along(self.segments[first], x, y, h, s - s0)
+        out = np.empty((s.size, 4))
+        for i in range(first, final + 1):
+            mask = piece == i
+            if mask.any():
+                s0, x, y, h = self._piece_starts[i]
+                out[mask] = _along(self.segments[i], x, y, h, s[mask] - s0)
         return out
+
+    @functools.cached_property
+    def _piece_ends(self) -> np.ndarray:
+        """(pieces,) arc length [m] where each piece ends (computed once)."""
+        ends = np.array([s0 + seg.length_m for seg, (s0, *_) in zip(self.segments, self._piece_starts, strict=True)])
+        ends.setflags(write=False)
+        return ends
 
     @functools.cached_property
     def _piece_starts(self) -> tuple[tuple[float, float, float, float], ...]:
