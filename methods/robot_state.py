@@ -34,6 +34,9 @@ class Pose2D:
         """Map a point from the base frame to the world frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
         p = np.asarray(p_base, dtype=float)
+        if p.shape == (3,):  # one point: the same arithmetic on floats, without NumPy's per-call cost
+            px, py, pz = p.tolist()
+            return np.array([self.x + c * px - s * py, self.y + s * px + c * py, pz])
         out = p.copy()
         out[..., 0] = self.x + c * p[..., 0] - s * p[..., 1]
         out[..., 1] = self.y + s * p[..., 0] + c * p[..., 1]
@@ -43,6 +46,10 @@ class Pose2D:
         """Map a point from the world frame to the base frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
         p = np.asarray(p_world, dtype=float)
+        if p.shape == (3,):
+            px, py, pz = p.tolist()
+            dx, dy = px - self.x, py - self.y
+            return np.array([c * dx + s * dy, -s * dx + c * dy, pz])
         out = p.copy()
         dx, dy = p[..., 0] - self.x, p[..., 1] - self.y
         out[..., 0] = c * dx + s * dy

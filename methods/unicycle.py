@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from methods.robot_state import Pose2D, wrap_angle
@@ -11,11 +13,18 @@ STRAIGHT_LINE_THRESHOLD_RAD = 1e-9
 
 
 def integrate_unicycle(pose: Pose2D, v: float, omega: float, dt_s: float) -> Pose2D:
-    """Pose after driving with constant (v [m/s], omega [rad/s]) for ``dt_s`` [s] along an exact arc."""
-    x, y, theta = integrate_unicycle_batch(
-        np.array([pose.x]), np.array([pose.y]), np.array([pose.theta]), np.array([v]), np.array([omega]), dt_s
+    """Pose after driving with constant (v [m/s], omega [rad/s]) for ``dt_s`` [s] along an exact arc.
+
+    `integrate_unicycle_batch`'s arithmetic on plain floats (the same results to the bit).
+    """
+    dtheta = float(omega) * dt_s
+    distance = float(v) * dt_s
+    half = 0.5 * dtheta
+    chord = distance if abs(dtheta) < STRAIGHT_LINE_THRESHOLD_RAD else distance * math.sin(half) / half
+    heading = pose.theta + half
+    return Pose2D(
+        pose.x + chord * math.cos(heading), pose.y + chord * math.sin(heading), wrap_angle(pose.theta + dtheta)
     )
-    return Pose2D(float(x[0]), float(y[0]), wrap_angle(float(theta[0])))
 
 
 def integrate_unicycle_batch(

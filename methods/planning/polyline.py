@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -40,6 +41,11 @@ class Polyline:
         self._starts = w[:-1]
         self._deltas = np.diff(w, axis=0)
         self._lengths_sq = np.einsum("ij,ij->i", self._deltas, self._deltas)
+        # plain floats for `project`: a handful of segments is searched each call, where NumPy's
+        # per-call overhead outweighs its arithmetic
+        self._start_rows = self._starts.tolist()
+        self._delta_rows = self._deltas.tolist()
+        self._len_sq_by_axes: dict[int, list[float]] = {}
 
     @property
     def n_segments(self) -> int:
@@ -59,9 +65,47 @@ class Polyline:
             last: Last segment searched (default: the last one).
             axes: Number of leading coordinates the distance uses.
         """
-        last = self.n_segments - 1 if last is None else min(last, self.n_segments - 1)
+        n_seg = len(self._delta_rows)
+        last = n_seg - 1 if last is None else min(last, n_seg - 1)
         first = max(0, min(first, last))
-        q = np.asarray(query, dtype=float)[:axes]
+        q = np.asarray(query, dtype=float)[:axes].tolist()
+        if last < 0 or len(q) != axes or axes not in (2, 3) or axes > len(self._delta_rows[0]):
+            # a negative ``last`` slices from the end, a short query broadcasts: NumPy's rules decide
+            return self._project_arrays(np.asarray(q), first, last, axes)
+        len_sq = self._len_sq_by_axes.get(axes)
+        if len_sq is None:
+            len_sq = self._len_sq_by_axes[axes] = [_dot(d, d, axes) for d in self._delta_rows]
+        # a scalar loop with the vectorised form's arithmetic (`_dot`, the foot clamped to its
+        # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments
+        qx, qy, qz = q[0], q[1], (q[2] if axes == 3 else 0.0)
+        best, best_t, best_dist = first, 0.0, math.nan
+        for i in range(first, last + 1):
+            a, d, ll = self._start_rows[i], self._delta_rows[i], len_sq[i]
+            t = 0.0
+            if ll > 0.0:
+                if axes == 2:
+                    along = (qx - a[0]) * d[0] + (qy - a[1]) * d[1]
+                else:
+                    along = ((qx - a[0]) * d[0] + (qz - a[2]) * d[2]) + (qy - a[1]) * d[1]
+                t = min(max(along / ll, 0.0), 1.0)
+            gx, gy = a[0] + t * d[0] - qx, a[1] + t * d[1] - qy
+            if axes == 2:
+                dist = math.sqrt(gx * gx + gy * gy)
+            else:
+                gz = a[2] + t * d[2] - qz
+                dist = math.sqrt(gx * gx + gy * gy + gz * gz)
+            if i == first or dist < best_dist:
+                best, best_t, best_dist = i, t, dist
+            elif dist != dist:  # NaN: np.argmin's answer is the first one
+                best, best_t, best_dist = i, t, dist
+            if best_dist != best_dist:
+                break
+        a, d = self._start_rows[best], self._delta_rows[best]
+        point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
+        return Projection(point, best, best_t, best_dist)
+
+    def _project_arrays(self, q: np.ndarray, first: int, last: int, axes: int) -> Projection:
+        """`project` over arrays, for the inputs whose meaning NumPy's slicing and broadcasting decide."""
         starts = self._starts[first : last + 1]
         deltas = self._deltas[first : last + 1]
         d_axes = deltas[:, :axes]
@@ -78,3 +122,14 @@ class Polyline:
         d = np.vstack([self._deltas, self._deltas[-1:]])
         norms = np.linalg.norm(d, axis=1, keepdims=True)
         return np.divide(d, norms, out=np.zeros_like(d), where=norms > 0)
+
+
+def _dot(u: list[float], v: list[float], n: int) -> float:
+    """``np.einsum("ij,ij->i")``'s dot product of the first ``n`` (2 or 3) coordinates, in its order.
+
+    NumPy (2.4, measured on 20 000 random rows) sums u0 v0 + u1 v1 for two columns and
+    (u0 v0 + u2 v2) + u1 v1 for three; `np.linalg.norm` sums its squares in order.
+    """
+    if n == 2:
+        return u[0] * v[0] + u[1] * v[1]
+    return (u[0] * v[0] + u[2] * v[2]) + u[1] * v[1]
