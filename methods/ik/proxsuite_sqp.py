@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import math
 import os
 import sys
 import time
@@ -16,7 +17,7 @@ import numpy as np
 from methods.errors import ConfigError, check_in_range, check_non_negative, check_positive
 from methods.ik.arm_model import ArmModel
 from methods.ik.ik_problem import IKProblem
-from methods.ik.ik_result import IKResult
+from methods.ik.ik_result import IKResult, IKStatus
 from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 from methods.ik.sqp_python_loop import SqpPythonLoop, SqpSettings
@@ -214,6 +215,9 @@ class ProxsuiteSQP(IKSolverBase):
             qp_rho=check_positive("qp_rho", qp_rho),
             qp_mu_eq=check_positive("qp_mu_eq", qp_mu_eq),
         )
+        self._announced = False
+        self._lower, self._upper = arm.lower.tolist(), arm.upper.tolist()
+        self._reach_dt_s, self._reach = math.nan, [math.nan] * 4
         chain = arm.revolute_chain()  # both paths take revolute joints only (the pitch is q1 + q2 + q3)
         self.path, self._path_reason = sqp_path()
         if self.path == "python":
@@ -230,8 +234,99 @@ class ProxsuiteSQP(IKSolverBase):
                 kernel.Settings(**dataclasses.asdict(self.settings)),
             )
 
+    def solve_leader(self, target_base: np.ndarray, q_prev: np.ndarray, dt_s: float) -> IKResult:
+        """Solve the leader's problem (paper eqs. 3-5); see `IKSolver.solve_leader`."""
+        start = time.perf_counter()
+        target, prev = _vector(target_base, 3), _vector(q_prev, 4)
+        if target is None or prev is None or not 0.0 < dt_s < math.inf:
+            return super().solve_leader(target_base, q_prev, dt_s)  # IKProblem.build says what is wrong
+        return self._solve_fast(start, target, prev, float(dt_s), None, 0.0)
+
+    def solve_follower(
+        self,
+        target_base: np.ndarray,
+        leader_ee_base: np.ndarray,
+        load_length_m: float,
+        q_prev: np.ndarray,
+        dt_s: float,
+    ) -> IKResult:
+        """Solve the follower's problem (paper eqs. 10-13); see `IKSolver.solve_follower`."""
+        start = time.perf_counter()
+        target, prev, leader = _vector(target_base, 3), _vector(q_prev, 4), _vector(leader_ee_base, 3)
+        if (
+            target is None or prev is None or leader is None or not 0.0 < dt_s < math.inf
+            or load_length_m is None or not 0.0 < load_length_m < math.inf
+        ):
+            return super().solve_follower(target_base, leader_ee_base, load_length_m, q_prev, dt_s)
+        return self._solve_fast(start, target, prev, float(dt_s), leader, float(load_length_m))
+
+    def _solve_fast(
+        self, start: float, target: np.ndarray, prev: np.ndarray, dt_s: float, leader: np.ndarray | None,
+        length_m: float,
+    ) -> IKResult:
+        """`IKProblem.build`, the SQP loop and `IKProblem.result` on plain floats, with their arithmetic.
+
+        The problem's bounds and the judging of the answer cost more than the compiled loop itself
+        when done with NumPy on 3- and 4-vectors; here they are float loops giving the same values
+        to the bit (np.maximum/np.minimum pick the same operand as max/min on finite floats; the
+        dot products stay NumPy's, whose BLAS rounds differently from a float sum). A problem
+        whose bounds are empty, or an iterate that is not finite, takes `IKProblem` itself.
+        """
+        if not self._announced:
+            # said at the first solve, not at construction: a later bad-input error stays the only line
+            announce_path(self.path, self._path_reason)
+            self._announced = True
+        if dt_s != self._reach_dt_s:
+            self._reach_dt_s, self._reach = dt_s, (self.arm.velocity_limit * dt_s).tolist()
+        # the four joints unrolled: a comprehension over zip costs more than the arithmetic
+        p0, p1, p2, p3 = prev.tolist()
+        r0, r1, r2, r3 = self._reach
+        a0, a1, a2, a3 = self._lower
+        b0, b1, b2, b3 = self._upper
+        lo = (max(a0, p0 - r0), max(a1, p1 - r1), max(a2, p2 - r2), max(a3, p3 - r3))
+        hi = (min(b0, p0 + r0), min(b1, p1 + r1), min(b2, p2 + r2), min(b3, p3 + r3))
+        l0, l1, l2, l3 = lo
+        h0, h1, h2, h3 = hi
+        follower = leader is not None
+        if l0 > h0 or l1 > h1 or l2 > h2 or l3 > h3:
+            problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
+            return self._solve(problem, start)
+        q, iterations = self._kernel.solve(
+            target,
+            np.array((min(max(p0, l0), h0), min(max(p1, l1), h1), min(max(p2, l2), h2), min(max(p3, l3), h3))),
+            np.array(lo),
+            np.array(hi),
+            follower,
+            leader if follower else _NO_LEADER,
+            length_m,
+        )
+        solve_time_s = time.perf_counter() - start
+        q0, q1, q2, q3 = q.tolist()
+        total = q0 + q1 + q2 + q3
+        if total - total != 0.0:  # not finite (or overflowing): IKProblem.result judges it
+            problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
+            return problem.result(self.arm, q, self.tolerances, iterations, solve_time_s)
+        q1, q2, q3 = min(max(q1, l1), h1), min(max(q2, l2), h2), min(max(q3, l3), h3)
+        q = np.array((min(max(q0, l0), h0), q1, q2, q3))
+        pos = self.arm.fk(q)
+        diff = pos - target
+        target_res = math.sqrt(float(diff.dot(diff)))  # ndarray.dot: the same BLAS sum as ``@``, sooner
+        pitch_res = abs(q1 + q2 + q3)
+        load_res = math.nan
+        tol = self.tolerances
+        if follower:
+            to_leader = leader - pos
+            load_res = abs(math.sqrt(float(to_leader.dot(to_leader))) - length_m)
+        if pitch_res > tol.pitch_rad or load_res > tol.load_length_m:
+            status = IKStatus.EQUALITY_INFEASIBLE
+        elif not follower and target_res > tol.target_m:
+            status = IKStatus.TARGET_OUT_OF_REACH
+        else:
+            status = IKStatus.SOLVED
+        return IKResult(q, pos, target_res, load_res, pitch_res, int(iterations), solve_time_s,
+                        status == IKStatus.SOLVED, status)
+
     def _solve(self, problem: IKProblem, start: float) -> IKResult:
-        # said at the first solve, not at construction: a later bad-input error stays the only line
         announce_path(self.path, self._path_reason)
         if problem.bounds_empty:
             return problem.result(self.arm, problem.q_prev, self.tolerances, 0, time.perf_counter() - start)
@@ -246,3 +341,12 @@ class ProxsuiteSQP(IKSolverBase):
             problem.load_length_m if follower else 0.0,
         )
         return problem.result(self.arm, q, self.tolerances, iterations, time.perf_counter() - start)
+
+
+def _vector(value: object, size: int) -> np.ndarray | None:
+    """``value`` as a float array of shape (size,) with finite entries, or None (`IKProblem.build` then raises)."""
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (size,):
+        return None
+    total = sum(arr.tolist())
+    return arr if total - total == 0.0 else None  # NaN or inf (or an overflowing sum): the checks decide
