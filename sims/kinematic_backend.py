@@ -59,6 +59,8 @@ class KinematicBackend:
         self._poses: list[Pose2D] = []
         self._joints: list[np.ndarray] = []
         self._velocities: list[tuple[float, float]] = []
+        #: Per joint: the largest step in one period [rad], the lower and upper limits [rad].
+        self._joint_bounds: tuple[list[float], list[float], list[float]] | None = None
         self._time_s = 0.0
 
     def reset(self, poses: Sequence[Pose2D], joints: Sequence[np.ndarray]) -> StepResult:
@@ -83,9 +85,16 @@ class KinematicBackend:
                 v, omega = self._drive.ramp(self._velocities[i], (v, omega), self.dt_s)
             self._poses[i] = integrate_unicycle(self._poses[i], v, omega, self.dt_s)
             self._velocities[i] = (v, omega)
-            max_step = lim.joint_velocity_radps * self.dt_s
-            move = np.clip(np.asarray(cmd.joints, dtype=float) - self._joints[i], -max_step, max_step)
-            self._joints[i] = np.clip(self._joints[i] + move, lim.joint_lower_rad, lim.joint_upper_rad)
+            if self._joint_bounds is None:
+                steps = (lim.joint_velocity_radps * self.dt_s).tolist()
+                self._joint_bounds = (steps, lim.joint_lower_rad.tolist(), lim.joint_upper_rad.tolist())
+            # np.clip's arithmetic on the four joints as floats (min/max pick the same operand)
+            steps, lower, upper = self._joint_bounds
+            goal = np.asarray(cmd.joints, dtype=float).tolist()
+            self._joints[i] = np.array([
+                min(max(q + min(max(g - q, -m), m), lo), hi)
+                for q, g, m, lo, hi in zip(self._joints[i].tolist(), goal, steps, lower, upper, strict=True)
+            ])
         self._time_s += self.dt_s
         return self._reading()
 

@@ -45,7 +45,7 @@ class Polyline:
         # per-call overhead outweighs its arithmetic
         self._start_rows = self._starts.tolist()
         self._delta_rows = self._deltas.tolist()
-        self._len_sq_by_axes: dict[int, list[float]] = {}
+        self._rows_by_axes: dict[int, list[tuple[float, ...]]] = {}
 
     @property
     def n_segments(self) -> int:
@@ -72,34 +72,44 @@ class Polyline:
         if last < 0 or len(q) != axes or axes not in (2, 3) or axes > len(self._delta_rows[0]):
             # a negative ``last`` slices from the end, a short query broadcasts: NumPy's rules decide
             return self._project_arrays(np.asarray(q), first, last, axes)
-        len_sq = self._len_sq_by_axes.get(axes)
-        if len_sq is None:
-            len_sq = self._len_sq_by_axes[axes] = [_dot(d, d, axes) for d in self._delta_rows]
+        rows = self._rows_by_axes.get(axes)
+        if rows is None:
+            # per segment: start and delta over the measured axes (x, y[, z]) and |delta|^2 there
+            pairs = zip(self._start_rows, self._delta_rows, strict=True)
+            rows = self._rows_by_axes[axes] = [(*a[:axes], *d[:axes], _dot(d, d, axes)) for a, d in pairs]
         # a scalar loop with the vectorised form's arithmetic (`_dot`, the foot clamped to its
         # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments
-        qx, qy, qz = q[0], q[1], (q[2] if axes == 3 else 0.0)
         best, best_t, best_dist = first, 0.0, math.nan
-        for i in range(first, last + 1):
-            a, d, ll = self._start_rows[i], self._delta_rows[i], len_sq[i]
-            t = 0.0
-            if ll > 0.0:
-                if axes == 2:
-                    along = (qx - a[0]) * d[0] + (qy - a[1]) * d[1]
-                else:
-                    along = ((qx - a[0]) * d[0] + (qz - a[2]) * d[2]) + (qy - a[1]) * d[1]
-                t = min(max(along / ll, 0.0), 1.0)
-            gx, gy = a[0] + t * d[0] - qx, a[1] + t * d[1] - qy
-            if axes == 2:
+        if axes == 2:
+            qx, qy = q
+            for i in range(first, last + 1):
+                ax, ay, dx, dy, ll = rows[i]
+                t = 0.0
+                if ll > 0.0:
+                    t = min(max(((qx - ax) * dx + (qy - ay) * dy) / ll, 0.0), 1.0)
+                gx, gy = ax + t * dx - qx, ay + t * dy - qy
                 dist = math.sqrt(gx * gx + gy * gy)
-            else:
-                gz = a[2] + t * d[2] - qz
+                if i == first or dist < best_dist:
+                    best, best_t, best_dist = i, t, dist
+                elif dist != dist:  # NaN: np.argmin's answer is the first one
+                    best, best_t, best_dist = i, t, dist
+                if best_dist != best_dist:
+                    break
+        else:
+            qx, qy, qz = q
+            for i in range(first, last + 1):
+                ax, ay, az, dx, dy, dz, ll = rows[i]
+                t = 0.0
+                if ll > 0.0:
+                    t = min(max((((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll, 0.0), 1.0)
+                gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
                 dist = math.sqrt(gx * gx + gy * gy + gz * gz)
-            if i == first or dist < best_dist:
-                best, best_t, best_dist = i, t, dist
-            elif dist != dist:  # NaN: np.argmin's answer is the first one
-                best, best_t, best_dist = i, t, dist
-            if best_dist != best_dist:
-                break
+                if i == first or dist < best_dist:
+                    best, best_t, best_dist = i, t, dist
+                elif dist != dist:
+                    best, best_t, best_dist = i, t, dist
+                if best_dist != best_dist:
+                    break
         a, d = self._start_rows[best], self._delta_rows[best]
         point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
         return Projection(point, best, best_t, best_dist)
