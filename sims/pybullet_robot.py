@@ -97,6 +97,16 @@ class PybulletRobot:
         self._wheel_ref = [0.0, 0.0]
         self._dt_s = 1.0
         self._arm_plan: list[tuple[int, float, float, float, float]] = []
+        self._arm_from: list[float] = []
+        self._arm_move: list[float] = []
+        self._arm_speed: list[float] = []
+        self._clamp_due = True
+        # the motors' constant arguments, built once (they are passed every physics step)
+        self._wheel_gains = ([config.wheel_torque_nm] * 2, [config.wheel_position_gain] * 2, [1.0, 1.0])
+        n_arm = len(self.arm_joints)
+        self._arm_gains = (
+            [config.arm_torque_nm] * n_arm, [config.arm_position_gain] * n_arm, [config.arm_velocity_gain] * n_arm
+        )
 
     def scale_wheel_friction(self, factors: Sequence[float]) -> None:
         """Multiply the (left, right) wheels' friction by ``factors`` (a run-to-run spread, ``conditions``)."""
@@ -126,6 +136,7 @@ class PybulletRobot:
                 physicsClientId=cid,
             )
         self.drive.reset()
+        self._clamp_due = True
         self._wheel_ref = [0.0, 0.0]
         self._q_from = q.copy()
         self._q_to = q.copy()
@@ -162,33 +173,40 @@ class PybulletRobot:
         for i in (0, 1):
             measured = states[i][0]
             ref[i] = min(max(ref[i] + speeds[i] * physics_dt_s, measured - window), measured + window)
-        torque = self._config.wheel_torque_nm
-        gain = self._config.wheel_position_gain
+        forces, gains, velocity_gains = self._wheel_gains
         p.setJointMotorControlArray(
             self.body,
             self.wheel_joints,
             p.POSITION_CONTROL,
             targetPositions=ref,
             targetVelocities=speeds,
-            forces=[torque, torque],
-            positionGains=[gain, gain],
-            velocityGains=[1.0, 1.0],
+            forces=forces,
+            positionGains=gains,
+            velocityGains=velocity_gains,
             physicsClientId=cid,
         )
-        cfg = self._config
-        for j, q0, dq, qd, vmax in self._arm_plan:
-            p.setJointMotorControl2(
-                self.body,
-                j,
-                p.POSITION_CONTROL,
-                targetPosition=q0 + fraction * dq,
-                targetVelocity=qd,
-                force=cfg.arm_torque_nm,
-                positionGain=cfg.arm_position_gain,
-                velocityGain=cfg.arm_velocity_gain,
-                maxVelocity=vmax,
-                physicsClientId=cid,
-            )
+        if self._clamp_due:
+            cfg = self._config
+            # maxVelocity (the joint-rate limit) is only taken by the per-joint call, and PyBullet
+            # keeps it for the motor: set it once, then one array call per physics step
+            self._clamp_due = False
+            for j, q0, dq, qd, vmax in self._arm_plan:
+                p.setJointMotorControl2(self.body, j, p.POSITION_CONTROL, targetPosition=q0 + fraction * dq,
+                                        targetVelocity=qd, force=cfg.arm_torque_nm, positionGain=cfg.arm_position_gain,
+                                        velocityGain=cfg.arm_velocity_gain, maxVelocity=vmax, physicsClientId=cid)
+            return
+        forces, gains, velocity_gains = self._arm_gains
+        p.setJointMotorControlArray(
+            self.body,
+            self.arm_joints,
+            p.POSITION_CONTROL,
+            targetPositions=[q0 + fraction * dq for q0, dq in zip(self._arm_from, self._arm_move, strict=True)],
+            targetVelocities=self._arm_speed,
+            forces=forces,
+            positionGains=gains,
+            velocityGains=velocity_gains,
+            physicsClientId=cid,
+        )
 
     def _plan_arm(self) -> None:
         """Per joint (index, start [rad], move [rad], speed [rad/s], rate limit [rad/s]) for this period."""
@@ -199,6 +217,9 @@ class PybulletRobot:
                 self.arm_joints, self._q_from, delta, self._limits.joint_velocity_radps, strict=True
             )
         ]
+        self._arm_from = [plan[1] for plan in self._arm_plan]
+        self._arm_move = [plan[2] for plan in self._arm_plan]
+        self._arm_speed = [plan[3] for plan in self._arm_plan]
 
     def true_pose(self) -> Pose2D:
         """Ground-truth pose of ``base_footprint`` projected on the floor."""
@@ -212,10 +233,13 @@ class PybulletRobot:
         lin, ang = p.getBaseVelocity(self.body, physicsClientId=cid)
         com, _ = p.getBasePositionAndOrientation(self.body, physicsClientId=cid)
         origin, orn = self._base_frame()
-        r = np.subtract(origin, com)
-        v_origin = np.asarray(lin) + np.cross(ang, r)
+        # v_origin = lin + ang x (origin - com), on floats with np.cross's arithmetic (x and y suffice)
+        r0, r1, r2 = origin[0] - com[0], origin[1] - com[1], origin[2] - com[2]
+        a0, a1, a2 = ang
+        vx = lin[0] + (a1 * r2 - a2 * r1)
+        vy = lin[1] + (a2 * r0 - a0 * r2)
         m = p.getMatrixFromQuaternion(orn)
-        return float(v_origin[0] * m[0] + v_origin[1] * m[3]), float(ang[2])
+        return float(vx * m[0] + vy * m[3]), float(a2)
 
     def wheel_angles(self) -> np.ndarray:
         """(left, right) wheel joint angles in [rad]."""

@@ -181,7 +181,9 @@ class PybulletRod:
 
     def apply_spring(self) -> float:
         """Set the spring-damper force for the next physics step; return the tension [N]."""
-        tension = self.tension()
+        # `tension` inlined: this runs every physics step
+        q, qd, _, _ = p.getJointState(self.body, 0, physicsClientId=self.client)
+        tension = self._stiffness * float(q) + self._damping * float(qd)
         p.setJointMotorControl2(self.body, 0, p.TORQUE_CONTROL, force=-tension, physicsClientId=self.client)
         return tension
 
