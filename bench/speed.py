@@ -1,233 +1,100 @@
-"""``python -m bench.speed``: the cheap figures of the README's Speed table in one run.
+"""``python -m bench.speed``: every figure of the README's Speed table in one run, with the machine's load.
 
-Each figure is printed with the machine's load average (``os.getloadavg``) taken just before it was
-measured, and the command that reproduces it on its own; the commit is printed once at the top.
-Nothing is asserted about times (the machine is shared): this script measures and prints.
-``--quick`` takes fewer repetitions (a test runs it and checks the output's structure only).
+Each figure is printed with the one-minute load average (``os.getloadavg``) taken just before it
+was measured, and the command that reproduces it on its own; the commit is printed once at the
+top. Nothing is asserted about times (the machine is shared): this script measures and prints.
+``--quick`` takes fewer repetitions and shorter forms, and skips the slowest rows (a test runs it
+and checks the output's structure only).
 
-Figures: the whole ``python -m bench sim=kinematic`` process [s]; the kinematic PNG trial loop on the
-paper scenario [s]; leader and follower IK medians on both SQP paths (compiled kernel and Python
-loop) [µs]; the SLQ MPC period, both robots, N = 20 [ms]; a short kinematic sweep's per-trial
-overhead beyond the trials' own ``wall_time_s`` [s]; PRM's median search on one world [ms].
+Rows (`bench.speed_figures`, `bench.speed_harness_figures`): the whole ``python -m bench
+sim=kinematic`` process; the kinematic PNG trial loop on the paper scenario with both
+references; leader and follower IK on both SQP paths, their speed-up over SLSQP and residuals;
+the SLQ MPC period (both robots, N = 20); the RRT-sampling period; ``conditions=lab`` against
+``ideal``; the whole PyBullet trial and its share of plain ``stepSimulation``; a short sweep's
+per-trial overhead and a joblib sweep against a sequential one; PRM on one world and on every
+planning world; OMPL's planners; the motion check; the emulated OpenCR bus exchange and the
+paced loop's jitter. The install time is not measured here (a fresh venv: see the README).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
+
+from bench.speed_figures import Figure, load
+
+__all__ = ["COLUMNS", "main", "markdown", "measure"]
 
 #: Columns of every printed row, in order.
 COLUMNS = ("figure", "value", "load_1min", "command")
+#: The value printed for a row ``--quick`` leaves out.
+SKIPPED = "skipped in --quick"
 
 
-@dataclass(frozen=True)
-class Figure:
-    """One measured figure.
-
-    Attributes:
-        name: What was measured (a few words, with its unit in brackets).
-        value: The figure as printed (median, and the spread where there is one).
-        load_1min: One-minute load average just before the measurement.
-        command: The command that reproduces it on its own.
-    """
-
-    name: str
-    value: str
-    load_1min: float
-    command: str
-
-
-def _load() -> float:
-    return os.getloadavg()[0]
-
-
-def _spread(xs: Sequence[float], scale: float, fmt: str) -> str:
-    """Median and range of ``xs`` times ``scale``, formatted with ``fmt``."""
-    med = statistics.median(xs) * scale
-    return f"{med:{fmt}} (min {min(xs) * scale:{fmt}}, max {max(xs) * scale:{fmt}}, n={len(xs)})"
-
-
-def _env() -> dict[str, str]:
-    env = dict(os.environ)
-    root = str(Path(__file__).resolve().parent.parent)
-    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    return env
-
-
-def process_wall(runs: int, out_dir: Path) -> Figure:
-    """Wall time of whole ``python -m bench sim=kinematic`` processes [s]."""
-    load = _load()
-    times = []
-    for i in range(runs):
-        cmd = [sys.executable, "-m", "bench", "sim=kinematic", f"hydra.run.dir={out_dir / f'run{i}'}"]
-        tic = time.perf_counter()
-        done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=_env())
-        times.append(time.perf_counter() - tic)
-        if done.returncode != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed: {done.stderr.strip().splitlines()[-1:]}")
-    return Figure("whole `python -m bench sim=kinematic` process [s]", _spread(times, 1.0, ".2f"), load,
-                  "time python -m bench sim=kinematic")
-
-
-def trial_loop(runs: int) -> Figure:
-    """Wall time of ``Trial.run`` for the kinematic PNG trial on the paper scenario [s]."""
-    from omegaconf import OmegaConf
-
-    from bench.config_check import compose_config
-    from bench.trial import Trial
-
-    cfg = OmegaConf.to_container(compose_config(["sim=kinematic", "log_mcap=false"]), resolve=True)
-    load = _load()
-    times = []
-    for _ in range(runs):
-        trial = Trial(cfg)
-        tic = time.perf_counter()
-        outcome = trial.run()
-        times.append(time.perf_counter() - tic)
-        if not outcome.metrics["reached_goal"]:
-            raise RuntimeError(f"the paper trial failed: {outcome.metrics['failure']}")
-    return Figure("kinematic PNG trial loop, paper scenario [s]", _spread(times, 1.0, ".3f"), load,
-                  "pytest tests/benchmarks/test_bench_trial.py --benchmark-only -k 'png and not slsqp'")
-
-
-def _median_solve_s(solve: Callable, args: Sequence[tuple], passes: int) -> list[float]:
-    for x in args[:5]:
-        solve(*x)
-    times = []
-    for _ in range(passes):
-        for x in args:
-            tic = time.perf_counter()
-            solve(*x)
-            times.append(time.perf_counter() - tic)
-    return times
-
-
-def ik_medians(passes: int) -> list[Figure]:
-    """Leader and follower IK median solve times on the compiled and the Python SQP path [µs]."""
-    from bench.ik_benchmark import arm, role_problems, solve_function
-    from methods.ik.proxsuite_sqp import PATH_VARIABLE, ProxsuiteSQP
-
-    figures = []
-    before = os.environ.get(PATH_VARIABLE)
+def _guarded(name: str, command: str, measure_rows: Callable[[], Figure | list[Figure]]) -> list[Figure]:
+    """The rows of ``measure_rows``, or one row saying why it could not measure (the run goes on)."""
     try:
-        for path in ("compiled", "python"):
-            os.environ[PATH_VARIABLE] = "auto" if path == "compiled" else "python"
-            solver = ProxsuiteSQP(arm())
-            for role in ("leader", "follower"):
-                load = _load()
-                times = _median_solve_s(solve_function(solver, role), role_problems("track", role), passes)
-                figures.append(Figure(
-                    f"{role} IK, SQP {solver.path} path, `track` set, median [µs]",
-                    f"{statistics.median(times) * 1e6:.1f} (p90 {sorted(times)[int(0.9 * len(times))] * 1e6:.1f})",
-                    load,
-                    f"{PATH_VARIABLE}={os.environ[PATH_VARIABLE]} "
-                    "pytest tests/benchmarks/test_bench_ik.py --benchmark-only -k 'proxsuite and track'"))
-    finally:
-        if before is None:
-            os.environ.pop(PATH_VARIABLE, None)
-        else:
-            os.environ[PATH_VARIABLE] = before
-    return figures
-
-
-def mpc_period(periods: int) -> Figure:
-    """One SLQ MPC control period for both robots, N = 20, warm-started on the paper scenario [ms]."""
-    import numpy as np
-
-    from methods.ik.arm_model import ArmModel
-    from methods.mpc.omx_kinematics import OmxKinematics
-    from methods.mpc.reference_trajectory import ReferenceTrajectory
-    from methods.mpc.slq_mpc import SlqMpc
-    from methods.robot_state import Pose2D
-    from methods.unicycle import integrate_unicycle
-    from sims.assets import urdf_path
-
-    def paper_path(r: float, n_line: int = 5, n_arc: int = 20, z: float = 0.2) -> np.ndarray:
-        pts = [(r, -1 + i / n_line) for i in range(n_line)]
-        pts += [(r * math.cos(a), r * math.sin(a)) for a in np.linspace(0, math.pi, n_arc + 1)]
-        pts += [(-r, -i / n_line) for i in range(1, n_line + 1)]
-        return np.array([(x, y, z) for x, y in pts])
-
-    q0 = np.array([0.0, 0.08599610, 0.89377138, -0.97976748])
-    kin = OmxKinematics.from_arm_model(ArmModel.from_urdf(urdf_path()))
-    paths = [paper_path(1.0), paper_path(1.65)]
-    times = ReferenceTrajectory.synchronised_times(np.stack(paths), 0.15)
-    mpcs = [SlqMpc(p, kin, waypoint_times_s=times, horizon=20, iterations=3) for p in paths]
-    poses, qs, t = [Pose2D(1.0, -1.15, math.pi / 2), Pose2D(1.65, -1.15, math.pi / 2)], [q0, q0], 0.0
-    load = _load()
-    samples = []
-    for k in range(10 + periods):
-        tic = time.perf_counter()
-        for a in range(2):
-            cmd = mpcs[a].command(poses[a], qs[a], t)
-            poses[a] = integrate_unicycle(poses[a], cmd.v, cmd.omega, 0.08)
-            qs[a] = cmd.joints
-        if k >= 10:  # past the cold start
-            samples.append(time.perf_counter() - tic)
-        t += 0.08
-    return Figure("SLQ MPC period, both robots, N = 20 [ms]", _spread(samples, 1e3, ".2f"), load,
-                  "pytest tests/benchmarks/test_bench_baselines.py --benchmark-only -k slq")
-
-
-def sweep_overhead(trials: int, out_dir: Path) -> Figure:
-    """Per-trial wall time of a kinematic sweep beyond the trials' own ``wall_time_s`` [s]."""
-    from bench.results_table import load_results
-
-    sweep_dir = out_dir / "sweep"
-    cmd = [sys.executable, "-m", "bench", "-m", "sim=kinematic", f"seed=range({trials})", "log_mcap=false",
-           "progress=false", f"hydra.sweep.dir={sweep_dir}"]
-    load = _load()
-    tic = time.perf_counter()
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=_env())
-    wall = time.perf_counter() - tic
-    if done.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed: {done.stderr.strip().splitlines()[-1:]}")
-    table = load_results(sweep_dir)
-    own = float(table["wall_time_s"].sum())
-    per_trial = (wall - own) / len(table)
-    return Figure(f"{len(table)}-trial kinematic sweep, per-trial overhead beyond the trials [s]",
-                  f"{per_trial:.3f} (process {wall:.2f} s, trials' own {own:.2f} s)", load,
-                  f"python -m bench -m sim=kinematic 'seed=range({trials})' log_mcap=false")
-
-
-def planner_search(seeds: int, world: str = "corridor_bend") -> Figure:
-    """PRM's median search time on one world [ms] (wall; CPU beside it)."""
-    from bench.plan_benchmark import run
-
-    load = _load()
-    runs = run(world, "prm", range(seeds))
-    if not runs.search_s:
-        raise RuntimeError(f"PRM solved no seed of {world}: {runs.failures[:1]}")
-    return Figure(f"PRM search, {world}, median [ms]",
-                  f"{statistics.median(runs.search_s) * 1e3:.1f} wall / "
-                  f"{statistics.median(runs.search_cpu_s) * 1e3:.1f} CPU ({runs.solved}/{runs.attempts} solved)",
-                  load, f"python -m bench.plan_benchmark --seeds {seeds} --planners prm")
+        rows = measure_rows()
+    except Exception as exc:  # noqa: BLE001 - one broken figure must not hide the others
+        return [Figure(name, f"not measured: {type(exc).__name__}: {exc}", load(), command)]
+    return rows if isinstance(rows, list) else [rows]
 
 
 def measure(quick: bool) -> list[Figure]:
     """Every figure, in the order printed."""
+    from bench import speed_figures as f
+    from bench import speed_harness_figures as h
+    from bench.plan_benchmark import planning_worlds
+
+    n = 1 if quick else 5
+    figures: list[Figure] = []
     with tempfile.TemporaryDirectory(prefix="bench_speed_") as tmp:
         out = Path(tmp)
-        figures = [process_wall(1 if quick else 5, out), trial_loop(1 if quick else 5)]
-        figures += ik_medians(1 if quick else 20)
-        figures += [mpc_period(10 if quick else 200), sweep_overhead(2 if quick else 10, out),
-                    planner_search(2 if quick else 10)]
+        figures += _guarded("process", "time python -m bench sim=kinematic", lambda: f.process_wall(n, out))
+        for reference in ("polyline", "exact"):
+            figures += _guarded(f"trial loop {reference}", "python -m bench.speed",
+                                lambda r=reference: f.trial_loop(n, r))
+        figures += _guarded("IK medians", "python -m bench.ik_benchmark", lambda: f.ik_medians(1 if quick else 20))
+        figures += _guarded("IK speed-up", "python -m bench.ik_benchmark", lambda: f.ik_speed_up(1 if quick else 5))
+        figures += _guarded("SLQ MPC", "pytest tests/benchmarks/test_bench_baselines.py",
+                            lambda: f.mpc_period(10 if quick else 200))
+        figures += _guarded("RRT", "pytest tests/benchmarks/test_bench_baselines.py",
+                            lambda: f.rrt_period(20 if quick else 500))
+        figures += _guarded("conditions", "pytest tests/benchmarks/test_bench_conditions.py",
+                            lambda: f.conditions_ratio(1 if quick else 3))
+        figures += _guarded("PyBullet", "python -m bench", lambda: f.pybullet_trial(4.0 if quick else None))
+        figures += _guarded("sweep", "python -m bench -m", lambda: f.sweep_overhead(2 if quick else 10, out))
+        if quick:
+            figures.append(Figure("kinematic sweep, joblib vs sequential", SKIPPED, load(),
+                                  "python -m bench.sweep_benchmark"))
+        else:
+            figures += _guarded("joblib sweep", "python -m bench.sweep_benchmark", lambda: h.parallel_sweep(10))
+        figures += _guarded("PRM search", "python -m bench.plan_benchmark",
+                            lambda: f.planner_search(2 if quick else 10, ["corridor_bend"]))
+        worlds = planning_worlds()
+        figures += _guarded("PRM every world", "python -m bench.plan_benchmark",
+                            lambda: f.planner_search(1 if quick else 5, worlds))
+        for planner in ("ompl_prm", "prmstar", "rrtconnect", "bitstar", "fmt"):
+            if quick:
+                figures.append(Figure(f"{planner} search", SKIPPED, load(), "python -m bench.plan_benchmark"))
+            else:
+                figures += _guarded(f"{planner} search", "python -m bench.plan_benchmark",
+                                    lambda pl=planner: f.planner_search(1, worlds[:4], pl))
+        figures += _guarded("motion check", "pytest tests/benchmarks/test_bench_planning.py",
+                            lambda: h.motion_check(100 if quick else 400))
+        figures += _guarded("hardware loop", "pytest tests/benchmarks/test_bench_hardware_loop.py",
+                            lambda: h.hardware_loop(20 if quick else 200, 5 if quick else 25))
     return figures
 
 
 def markdown(figures: Sequence[Figure]) -> str:
     """The figures as a Markdown table with ``COLUMNS``."""
     lines = ["| " + " | ".join(COLUMNS) + " |", "|" + " --- |" * len(COLUMNS)]
-    lines += [f"| {f.name} | {f.value} | {f.load_1min:.2f} | `{f.command}` |" for f in figures]
+    lines += [f"| {x.name} | {x.value} | {x.load_1min:.2f} | `{x.command}` |" for x in figures]
     return "\n".join(lines)
 
 
@@ -241,7 +108,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     info = provenance()
     print(f"commit {info['git_commit']}{' (dirty)' if info['git_dirty'] else ''}, "
           f"cores {os.cpu_count()}, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}, "
-          f"{'quick' if args.quick else 'full'} run")
+          f"{'quick' if args.quick else 'full'} run", flush=True)
     figures = measure(args.quick)
     print(markdown(figures))
     print(f"load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
