@@ -40,3 +40,18 @@ def test_batch_is_continuous_as_omega_goes_to_zero():
     x, y, _ = integrate_unicycle_batch(np.zeros(4), np.zeros(4), np.zeros(4), np.full(4, 0.2), omegas, 0.08)
     assert np.allclose(x, 0.016, atol=1e-12)
     assert np.allclose(y, 0.5 * 0.2 * omegas * 0.08**2, atol=1e-15)
+
+
+def test_one_pose_is_the_batch_form_to_the_bit():
+    """The float form of `integrate_unicycle` gives `integrate_unicycle_batch`'s numbers (wrapped)."""
+    from methods.robot_state import wrap_angle
+
+    rng = np.random.default_rng(0)
+    for k in range(2000):
+        pose = Pose2D(*rng.normal(size=2), float(rng.uniform(-3.2, 3.2)))
+        v, omega = float(rng.normal() * 0.2), float(rng.normal()) * (1e-10 if k % 5 == 0 else 1.0)
+        dt = (0.08, 0.01, 1e3)[k % 3]
+        x, y, theta = integrate_unicycle_batch(
+            np.array([pose.x]), np.array([pose.y]), np.array([pose.theta]), np.array([v]), np.array([omega]), dt
+        )
+        assert integrate_unicycle(pose, v, omega, dt) == Pose2D(float(x[0]), float(y[0]), wrap_angle(float(theta[0])))

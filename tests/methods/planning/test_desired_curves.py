@@ -99,3 +99,12 @@ def test_waypoint_lists_have_no_geometry_beyond_their_points() -> None:
     planned = build_trajectories(scenario, None, 0)
     assert planned.curves is None
     assert all(isinstance(t, Polyline) for t in desired_trajectories(planned, "exact"))
+
+
+def test_one_robots_points_are_both_robots_points_to_the_bit(planned) -> None:
+    """`robot_points` (what a projection refines on) computes `points()[robot]` and nothing else."""
+    curves = planned.curves
+    s = np.linspace(0.0, curves.length_m, 777)
+    both = curves.points(s)
+    for robot in (0, 1):
+        assert np.array_equal(curves.robot_points(robot, s), both[robot])

@@ -36,3 +36,23 @@ def test_tangents_are_unit_and_repeat_at_the_end():
 def test_needs_two_points():
     with pytest.raises(ConfigError):
         Polyline(np.zeros((1, 2)))
+
+
+def test_scalar_projection_is_the_vectorised_one_to_the_bit():
+    """`project`'s float loop against its NumPy form (`_project_arrays`) on random polylines and windows."""
+    rng = np.random.default_rng(3)
+    for trial in range(60):
+        dims = 3 if trial % 3 else 2
+        w = np.cumsum(rng.normal(scale=0.25, size=(int(rng.integers(2, 30)), dims)), axis=0)
+        if trial % 7 == 0:
+            w[len(w) // 2] = w[len(w) // 2 - 1]  # a zero-length segment
+        line = Polyline(w)
+        for _ in range(40):
+            q = w[rng.integers(len(w))] + rng.normal(scale=0.3, size=dims)
+            axes = int(rng.integers(2, dims + 1))
+            first, last = int(rng.integers(-3, len(w))), int(rng.integers(0, len(w) + 3))
+            fast = line.project(q, first, last, axes)
+            lo = max(0, min(first, min(last, line.n_segments - 1)))
+            ref = line._project_arrays(q[:axes], lo, min(last, line.n_segments - 1), axes)
+            assert np.array_equal(fast.point, ref.point) and fast.segment == ref.segment
+            assert fast.fraction == ref.fraction and fast.distance == ref.distance
