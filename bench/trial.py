@@ -294,7 +294,8 @@ class _StepRecorder:
                     omega_measured=state.omega,
                 )
             )
-        length = float(np.linalg.norm(robots[0].ee - robots[1].ee))
+        gap = robots[0].ee - robots[1].ee
+        length = math.sqrt(float(gap.dot(gap)))  # np.linalg.norm's arithmetic, without its dispatch
         return StepRecord(
             step=k,
             time_s=reading.time_s,

@@ -283,17 +283,21 @@ class ProxsuiteSQP(IKSolverBase):
         r0, r1, r2, r3 = self._reach
         a0, a1, a2, a3 = self._lower
         b0, b1, b2, b3 = self._upper
-        lo = (max(a0, p0 - r0), max(a1, p1 - r1), max(a2, p2 - r2), max(a3, p3 - r3))
-        hi = (min(b0, p0 + r0), min(b1, p1 + r1), min(b2, p2 + r2), min(b3, p3 + r3))
-        l0, l1, l2, l3 = lo
-        h0, h1, h2, h3 = hi
+        # ``x if x > a else a`` is max(a, x), and np.maximum(a, x) on finite floats (the same operand on ties)
+        l0, l1, l2, l3 = p0 - r0, p1 - r1, p2 - r2, p3 - r3
+        l0, l1 = (l0 if l0 > a0 else a0), (l1 if l1 > a1 else a1)
+        l2, l3 = (l2 if l2 > a2 else a2), (l3 if l3 > a3 else a3)
+        h0, h1, h2, h3 = p0 + r0, p1 + r1, p2 + r2, p3 + r3
+        h0, h1 = (h0 if h0 < b0 else b0), (h1 if h1 < b1 else b1)
+        h2, h3 = (h2 if h2 < b2 else b2), (h3 if h3 < b3 else b3)
+        lo, hi = (l0, l1, l2, l3), (h0, h1, h2, h3)
         follower = leader is not None
         if l0 > h0 or l1 > h1 or l2 > h2 or l3 > h3:
             problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
             return self._solve(problem, start)
         q, iterations = self._kernel.solve(
             target,
-            np.array((min(max(p0, l0), h0), min(max(p1, l1), h1), min(max(p2, l2), h2), min(max(p3, l3), h3))),
+            np.array((_clip(p0, l0, h0), _clip(p1, l1, h1), _clip(p2, l2, h2), _clip(p3, l3, h3))),
             np.array(lo),
             np.array(hi),
             follower,
@@ -306,8 +310,8 @@ class ProxsuiteSQP(IKSolverBase):
         if total - total != 0.0:  # not finite (or overflowing): IKProblem.result judges it
             problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
             return problem.result(self.arm, q, self.tolerances, iterations, solve_time_s)
-        q1, q2, q3 = min(max(q1, l1), h1), min(max(q2, l2), h2), min(max(q3, l3), h3)
-        q = np.array((min(max(q0, l0), h0), q1, q2, q3))
+        q1, q2, q3 = _clip(q1, l1, h1), _clip(q2, l2, h2), _clip(q3, l3, h3)
+        q = np.array((_clip(q0, l0, h0), q1, q2, q3))
         pos = self.arm.fk(q)
         diff = pos - target
         target_res = math.sqrt(float(diff.dot(diff)))  # ndarray.dot: the same BLAS sum as ``@``, sooner
@@ -350,3 +354,9 @@ def _vector(value: object, size: int) -> np.ndarray | None:
         return None
     total = sum(arr.tolist())
     return arr if total - total == 0.0 else None  # NaN or inf (or an overflowing sum): the checks decide
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """min(max(x, lo), hi): np.minimum(np.maximum(x, lo), hi)'s operand on finite floats."""
+    x = lo if lo > x else x
+    return hi if hi < x else x

@@ -86,7 +86,8 @@ class Polyline:
                 ax, ay, dx, dy, ll = rows[i]
                 t = 0.0
                 if ll > 0.0:
-                    t = min(max(((qx - ax) * dx + (qy - ay) * dy) / ll, 0.0), 1.0)
+                    t = ((qx - ax) * dx + (qy - ay) * dy) / ll
+                    t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)  # np.clip's answer, NaN and -0.0 kept
                 gx, gy = ax + t * dx - qx, ay + t * dy - qy
                 dist = math.sqrt(gx * gx + gy * gy)
                 if i == first or dist < best_dist:
@@ -101,7 +102,8 @@ class Polyline:
                 ax, ay, az, dx, dy, dz, ll = rows[i]
                 t = 0.0
                 if ll > 0.0:
-                    t = min(max((((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll, 0.0), 1.0)
+                    t = (((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll
+                    t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
                 gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
                 dist = math.sqrt(gx * gx + gy * gy + gz * gz)
                 if i == first or dist < best_dist:
