@@ -72,5 +72,6 @@ class ProportionalNavigation:
             los_rate = wrap_angle(los - math.atan2(ty - previous.y, tx - previous.x)) / self.dt_s
         self._last_pose = pose
         a_n = self.navigation_constant * los_rate * self.speed_mps  # the paper's lateral acceleration
-        omega = float(np.clip(a_n / self.speed_mps, -self.max_angular_radps, self.max_angular_radps))
+        limit = self.max_angular_radps
+        omega = min(max(a_n / self.speed_mps, -limit), limit)  # np.clip's answer (NaN kept), on a float
         return BaseVelocity(self.speed_mps, omega)

@@ -171,7 +171,7 @@ class LeaderFollowerController:
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The sync policy's decision for the next period, from the bases after this one (Algorithm 1)."""
         if not first:
-            self.decision = self.sync.update(np.array([r.pose.xy for r in observation.robots]))
+            self.decision = self.sync.update(np.array([[r.pose.x, r.pose.y] for r in observation.robots]))
         self._commanded = False
 
     def step(self, time_s: float) -> ControllerStep:

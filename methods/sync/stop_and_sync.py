@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from methods.errors import HarnessError, check_positive
@@ -27,6 +29,7 @@ class StopAndSync:
     def reset(self, targets_xy: np.ndarray, reach_radius_m: float) -> SyncDecision:
         """Start at target 1 of ``targets_xy`` (2, n_d, 2) [m] with radius rho_d [m]."""
         self._targets = check_targets(targets_xy)
+        self._target_rows = np.swapaxes(self._targets[:, :, :2], 0, 1).tolist()  # [p][robot] -> [x, y]
         self._radius = check_positive("reach_radius_m", reach_radius_m)
         self._p = 1
         self._stopped = [False, False]
@@ -38,8 +41,14 @@ class StopAndSync:
             raise HarnessError("StopAndSync.update() called before reset()")
         if self._p >= self._targets.shape[1]:
             return self._decision(advanced=False)
-        dist = np.linalg.norm(self._targets[:, self._p, :] - np.asarray(base_xy, dtype=float), axis=1)
-        inside = (dist <= self._radius) | np.array(self._stopped)
+        # np.linalg.norm(targets - base_xy, axis=1)'s arithmetic on floats, robot by robot
+        (x0, y0), (x1, y1) = np.asarray(base_xy, dtype=float).tolist()
+        (t0x, t0y), (t1x, t1y) = self._target_rows[self._p]
+        d0x, d0y, d1x, d1y = t0x - x0, t0y - y0, t1x - x1, t1y - y1
+        inside = (
+            math.sqrt(d0x * d0x + d0y * d0y) <= self._radius or self._stopped[0],
+            math.sqrt(d1x * d1x + d1y * d1y) <= self._radius or self._stopped[1],
+        )
         advanced = False
         if inside[0] and inside[1]:
             self._p += 1
