@@ -155,7 +155,9 @@ class ProxsuiteSQP(IKSolverBase):
     kernel is stale, built from another ``sqp_kernel.cpp``); the first solve
     of a process prints one line (stdout) saying which, and what it costs. The problem's checks and bounds
     (`IKProblem.build`) and the judging of the answer (`IKProblem.result`) stay in Python,
-    shared with `SlsqpIK`.
+    shared with `SlsqpIK`; for well-formed inputs this class does both on plain floats with
+    their arithmetic (`_solve_fast`, the same results to the bit, held by a test), and hands
+    anything else (a bad input, empty bounds, a non-finite iterate) to `IKProblem` itself.
 
     Args:
         arm: Arm model (kinematics and limits).
@@ -331,6 +333,7 @@ class ProxsuiteSQP(IKSolverBase):
                         status == IKStatus.SOLVED, status)
 
     def _solve(self, problem: IKProblem, start: float) -> IKResult:
+        # said at the first solve, not at construction: a later bad-input error stays the only line
         announce_path(self.path, self._path_reason)
         if problem.bounds_empty:
             return problem.result(self.arm, problem.q_prev, self.tolerances, 0, time.perf_counter() - start)
