@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from methods.backend_protocol import RobotLimits
 from methods.robot_state import Pose2D
 from methods.unicycle import integrate_unicycle
@@ -115,8 +117,7 @@ class DriveModel:
 
 def mean_rate_limited(start: float, command: float, max_rate: float, dt_s: float) -> float:
     """Mean over ``dt_s`` of a value ramping from ``start`` toward ``command`` at ``max_rate`` per second."""
-    step = max_rate * dt_s
-    end = min(max(float(command), start - step), start + step)  # np.clip's answer on floats (NaN kept)
+    end = float(np.clip(command, start - max_rate * dt_s, start + max_rate * dt_s))
     ramp_s = abs(end - start) / max_rate if max_rate > 0 else 0.0
     ramp_s = min(ramp_s, dt_s)
     return (0.5 * (start + end) * ramp_s + end * (dt_s - ramp_s)) / dt_s
