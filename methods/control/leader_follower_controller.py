@@ -82,6 +82,7 @@ class LeaderFollowerController:
         self.selector = leader
         self.predict_roles = predict_roles
         self.arm_offset_xy = np.asarray(arm_offset_xy, dtype=float)
+        self._nominal_base = np.array([*self.arm_offset_xy, 0.0])  # the arm's nominal point, base frame [m]
         self.load_length_m = load_length_m
         self.dt_s = dt_s
         self.drive = DriveModel.of(limits)
@@ -207,6 +208,6 @@ class LeaderFollowerController:
 
         The projection is searched near robot ``a``'s target in ``decision`` (default: this period's).
         """
-        nominal = pose.to_world(np.array([*self.arm_offset_xy, 0.0]))
+        nominal = pose.to_world(self._nominal_base)
         p = (decision or self.decision).targets[a]
         return self.curves[a].project(nominal, first=p - 2, last=p).point
