@@ -81,6 +81,7 @@ class LeaderFollowerController:
         self.selector = leader
         self.predict_roles = predict_roles
         self.arm_offset_xy = np.asarray(arm_offset_xy, dtype=float)
+        self._nominal_base = np.array([*self.arm_offset_xy, 0.0])  # the arm's nominal point, base frame [m]
         self.load_length_m = load_length_m
         self.dt_s = dt_s
         self.drive = DriveModel.of(limits)
@@ -170,7 +171,7 @@ class LeaderFollowerController:
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The sync policy's decision for the next period, from the bases after this one (Algorithm 1)."""
         if not first:
-            self.decision = self.sync.update(np.array([r.pose.xy for r in observation.robots]))
+            self.decision = self.sync.update(np.array([[r.pose.x, r.pose.y] for r in observation.robots]))
         self._commanded = False
 
     def step(self, time_s: float) -> ControllerStep:
@@ -206,6 +207,6 @@ class LeaderFollowerController:
 
         The projection is searched near robot ``a``'s target in ``decision`` (default: this period's).
         """
-        nominal = pose.to_world(np.array([*self.arm_offset_xy, 0.0]))
+        nominal = pose.to_world(self._nominal_base)
         p = (decision or self.decision).targets[a]
         return self.curves[a].project(nominal, first=p - 2, last=p).point
