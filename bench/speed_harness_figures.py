@@ -26,14 +26,13 @@ def motion_check(motions: int, world: str = "doorway") -> Figure:
     """
     import numpy as np
 
-    from bench.plan_benchmark import load_group
-    from methods.planning import PlannerSettings
+    from bench.plan_benchmark import load_group, planner_settings
     from methods.planning.dubins_motion_checker import DubinsMotionChecker
     from methods.planning.formation_footprint import FormationFootprint
     from methods.planning.scenario import Scenario
 
     sc = Scenario.from_mapping(load_group("scenario", world))
-    fp = FormationFootprint(sc.formation, PlannerSettings(), sc.obstacles, sc.bounds, sc.height_m)
+    fp = FormationFootprint(sc.formation, planner_settings("prm"), sc.obstacles, sc.bounds, sc.height_m)
     rng = np.random.default_rng(0)
     xmin, ymin, xmax, ymax = sc.bounds
     a = np.column_stack([rng.uniform(xmin, xmax, 8 * motions), rng.uniform(ymin, ymax, 8 * motions),
