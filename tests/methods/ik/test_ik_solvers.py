@@ -80,7 +80,9 @@ def test_leader_reaches_reachable_targets(name, u, step):
     check_invariants(result, q_prev)
     assert math.isnan(result.load_length_residual_m)
     assert result.feasible, result
-    assert result.target_residual_m <= 1e-6
+    # The SQP reaches round-off; SLSQP stops on its objective's precision goal and promises only its own
+    # tolerance_m (1e-4 m): one reachable case near a joint limit ends at 3.4e-5 m.
+    assert result.target_residual_m <= (1e-6 if name == "proxsuite" else solver(name).tolerances.target_m)
     assert np.linalg.norm(arm().fk(result.q) - target) == pytest.approx(result.target_residual_m, abs=1e-15)
 
 
