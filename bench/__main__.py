@@ -96,24 +96,40 @@ def _check_hardware(cfg: dict) -> int:
 
 
 def main() -> None:
-    """Check the command line's config first (one line, exit 2 on bad input), then hand over to Hydra."""
+    """Check the command line's config first (one line, exit 2 on bad input), then hand over to Hydra.
+
+    A run or a sweep is composed by one Hydra, with a loader that merges each defaults list once
+    (`bench.config_loader`): the check's compositions are the run's. Help, ``--cfg``, ``--info``,
+    shell completion and ``--experimental-rerun`` go through Hydra's own ``@hydra.main`` unchanged.
+    """
     argv = sys.argv[1:]
     try:
         command_line = CommandLine.parse(argv)
-        warnings = [] if command_line.info else check_command_line(argv)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
+    # Hydra's argument parser takes its flags (-m, --config-dir) only before the overrides
+    sys.argv[1:] = command_line.argv_for_hydra()
+    register_schemas()
+    from hydra._internal.utils import get_args_parser
+
+    args = get_args_parser().parse_args(sys.argv[1:])  # a flag Hydra does not know: its usage line, exit 2
+    if command_line.info or args.experimental_rerun is not None or (args.run and args.multirun):
+        run()
+        return
+    hydra_app = _main_hydra(args)
+    try:
+        warnings = check_command_line(argv, reuse_hydra=True)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
     for warning in warnings:
         print(f"warning: {warning}", file=sys.stderr)
-    # Hydra's argument parser takes its flags (-m, --config-dir) only before the overrides
-    sys.argv[1:] = command_line.argv_for_hydra()
-    register_schemas()
     announce_parent()
     install_stop_handlers()
     try:
-        run()
-    except KeyboardInterrupt:  # before or after a trial's control loop (the loop keeps its record itself)
+        _run_app(hydra_app, args)
+    except KeyboardInterrupt:  # before or after a trial's control loop (the loop keeps its own record)
         name = signal_name(last_stop_signal())
         sweep = current_sweep()
         if sweep is not None:  # a launcher may have killed its workers before their trials wrote anything
@@ -125,6 +141,51 @@ def main() -> None:
                       file=sys.stderr)
         print(f"error: interrupted ({name})", file=sys.stderr)
         sys.exit(exit_status())
+    finally:
+        from hydra.core.global_hydra import GlobalHydra
+
+        GlobalHydra.instance().clear()
+
+
+def _main_hydra(args: object) -> object:
+    """The Hydra that ``@hydra.main`` would create for ``args``, composing with `ComposeOnceConfigLoader`.
+
+    Its search path is built by Hydra's own functions, as ``hydra.main`` builds it (the primary
+    config's folder, search-path plugins, ``--config-dir`` before the structured schemas).
+    """
+    from hydra._internal.hydra import Hydra
+    from hydra._internal.utils import (
+        create_automatic_config_search_path,
+        detect_calling_file_or_module_from_task_function,
+        detect_task_name,
+    )
+    from hydra.core.config_search_path import SearchPathQuery
+    from hydra.core.global_hydra import GlobalHydra
+
+    from bench.config_loader import ComposeOnceConfigLoader
+
+    calling_file, calling_module = detect_calling_file_or_module_from_task_function(run)
+    config_path = args.config_path if args.config_path is not None else str(CONF_DIR)
+    search_path = create_automatic_config_search_path(calling_file, calling_module, config_path)
+    if args.config_dir is not None:  # checked by CommandLine.parse: a folder
+        search_path.prepend(provider="command-line", path=f"file://{os.path.abspath(args.config_dir)}",
+                            anchor=SearchPathQuery(provider="schema"))
+    hydra_app = Hydra(task_name=detect_task_name(calling_file, calling_module),
+                      config_loader=ComposeOnceConfigLoader(config_search_path=search_path))
+    GlobalHydra.instance().clear()
+    GlobalHydra.instance().initialize(hydra_app)
+    return hydra_app
+
+
+def _run_app(hydra_app: object, args: object) -> None:
+    """Run or sweep as Hydra's ``_run_hydra`` does, with the task function `run` wraps."""
+    from hydra._internal import utils as hydra_utils
+
+    config_name = args.config_name if args.config_name is not None else "config"
+    overrides = list(args.overrides)
+    mode = hydra_app.get_mode(config_name=config_name, overrides=overrides)  # from the loader's merged config
+    hydra_utils._run_app(run=not args.multirun, multirun=args.multirun, mode=mode, hydra=hydra_app,
+                         config_name=config_name, task_function=run.__wrapped__, overrides=overrides)
 
 
 if __name__ == "__main__":

@@ -118,13 +118,16 @@ class CommandLine:
         """Hydra's own overrides, except ``hydra.searchpath`` (see `search_path_override`)."""
         return [o for o in self.overrides if is_hydra_override(o) and _key(o) != "hydra.searchpath"]
 
-    def search_path_override(self) -> list[str]:
+    def search_path_override(self, *, with_config_dir: bool = True) -> list[str]:
         """The one ``hydra.searchpath=[...]`` override that adds ``--config-dir`` and the user's search path.
 
         Hydra puts ``--config-dir`` before the command line's ``hydra.searchpath`` entries, all
-        after the primary config's folder.
+        after the primary config's folder. ``with_config_dir=False``: for a Hydra whose search path
+        has ``--config-dir`` already, the user's own override as given.
         """
         user = [o for o in self.overrides if _key(o) == "hydra.searchpath"]
+        if not with_config_dir:
+            return user
         entries: list[str] = []
         if self.config_dir is not None:
             entries.append(_quoted(f"file://{self.config_dir}"))

@@ -50,12 +50,16 @@ def multirun_flags(argv: Sequence[str]) -> list[str]:
     return [a for a in argv if is_multirun_flag(a)]
 
 
-def check_command_line(argv: Sequence[str]) -> list[str]:
+def check_command_line(argv: Sequence[str], *, reuse_hydra: bool = False) -> list[str]:
     """Compose and check every point of the command line's sweep; raise `ConfigError` on the first bad one.
 
     Also rejects what Hydra would accept but the harness cannot use: a sweep without ``-m``, a key
     given again after a sweep of it, a ``+key`` / ``~key`` the harness needs or never reads, and
     values outside their physical range (`bench.physical_ranges`).
+
+    Args:
+        argv: The command line's arguments.
+        reuse_hydra: Compose with the Hydra that is initialised (``python -m bench``'s, which runs next).
 
     Returns:
         Warnings (one line each) about choices that will have no effect.
@@ -64,7 +68,7 @@ def check_command_line(argv: Sequence[str]) -> list[str]:
     _check_hydra_overrides(cl)
     overrides = cl.task_overrides
     parsed = parse_overrides(overrides)
-    with ConfigComposer(cl) as composer:
+    with ConfigComposer(cl, reuse_hydra=reuse_hydra) as composer:
         _check_override_kinds(composer, parsed, cl.multirun)
         fixed = [o.input_line for o in parsed if not o.is_sweep_override()]  # all of them without -m
         base = composer.compose_choices(fixed)

@@ -1,24 +1,25 @@
 """Compose configs exactly as ``python -m bench`` will: the primary conf, the user's folders, Hydra's overrides.
 
-One `ConfigComposer` serves every point of a sweep (Hydra is initialised once). Hydra's errors
-become one-line `ConfigError`s naming the key (`bench.hydra_errors`).
+One `ConfigComposer` serves every point of a sweep (Hydra is initialised once, each defaults list
+merged once: `bench.config_loader`); ``python -m bench`` lends it its own Hydra, so that the run
+reuses what the check composed. Hydra's errors become one-line `ConfigError`s naming the key
+(`bench.hydra_errors`).
 """
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Sequence
 from pathlib import Path
 
 import yaml
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
-from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
-from omegaconf import DictConfig, open_dict
+from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
 from bench.command_line import CommandLine
+from bench.config_loader import ComposeOnceConfigLoader
 from bench.hydra_errors import key_of, locate_key, one_line
 from methods.errors import ConfigError
 
@@ -31,24 +32,29 @@ class ConfigComposer:
             the project's ``conf/`` alone.
     """
 
-    def __init__(self, command_line: CommandLine | None = None) -> None:
+    def __init__(self, command_line: CommandLine | None = None, *, reuse_hydra: bool = False) -> None:
         self.command_line = command_line or CommandLine.parse([])
+        self.reuse_hydra = reuse_hydra
         self._context = None
-        self._bases: dict[tuple[str, ...], DictConfig] = {}
 
     def __enter__(self) -> ConfigComposer:
         from bench.config_schema import register_schemas
 
         register_schemas()
+        if self.reuse_hydra and GlobalHydra.instance().is_initialized():
+            return self  # `python -m bench`'s own Hydra: its search path has --config-dir already
+        self.reuse_hydra = False
         GlobalHydra.instance().clear()
         self._context = initialize_config_dir(config_dir=str(self.command_line.primary_dir), version_base="1.3")
         self._context.__enter__()
+        hydra = GlobalHydra.instance().hydra
+        hydra.config_loader = ComposeOnceConfigLoader(config_search_path=hydra.config_loader.get_search_path())
         return self
 
     def __exit__(self, *exc: object) -> None:
         if self._context is not None:
             self._context.__exit__(None, None, None)
-        GlobalHydra.instance().clear()
+            GlobalHydra.instance().clear()
 
     def compose(self, overrides: Sequence[str], *, with_hydra: bool = False) -> DictConfig:
         """The config of one trial: the command line's Hydra overrides, then ``overrides`` (one value each).
@@ -61,50 +67,24 @@ class ConfigComposer:
             ConfigError: Hydra or OmegaConf refused the composition (the key and the problem, one line).
         """
         cl = self.command_line
-        everything = [*cl.search_path_override(), *cl.hydra_overrides, *overrides]
+        everything = [*cl.search_path_override(with_config_dir=not self.reuse_hydra), *cl.hydra_overrides, *overrides]
         try:
             return compose(config_name=cl.config_name, overrides=everything, return_hydra_config=with_hydra)
         except (HydraException, OmegaConfBaseException, yaml.YAMLError) as exc:
             raise ConfigError(locate_key(key_of(exc), exc, self.search_dirs()), one_line(exc)) from None
 
     def compose_point(self, overrides: Sequence[str]) -> DictConfig:
-        """As `compose`, but the defaults list is composed once per combination of group choices.
-
-        Hydra composes a config in two steps: the defaults list (the group choices: which files)
-        and then the value overrides (``key=value``) applied in order. A sweep's points mostly
-        differ in values, so the first step is cached and the second done per point, by Hydra's
-        own function for it (a fallback composes in full where that function is not found).
-        """
-        try:
-            from hydra._internal.config_loader_impl import ConfigLoaderImpl
-        except ImportError:  # pragma: no cover - another Hydra layout: compose in full
-            return self.compose(overrides)
-        groups, values = self._split(overrides)
-        cached = self._bases.get(tuple(groups))
-        if cached is None:
-            cached = self._bases[tuple(groups)] = self.compose(groups)
-        cfg = copy.deepcopy(cached)
-        try:
-            parsed = OverridesParser.create().parse_overrides(values)
-            ConfigLoaderImpl._apply_overrides_to_config(parsed, cfg)
-        except (HydraException, OmegaConfBaseException) as exc:
-            raise ConfigError(locate_key(key_of(exc), exc, self.search_dirs()), one_line(exc)) from None
-        return cfg
+        """As `compose`: the loader merges the defaults list once per set of group choices (`bench.config_loader`)."""
+        return self.compose(overrides)
 
     def compose_choices(self, overrides: Sequence[str]) -> DictConfig:
         """The config of the group choices among ``overrides`` with Hydra's node (``cfg.hydra``).
 
         The value overrides are left out: they cannot change Hydra's own node (its overrides are
-        the command line's ``hydra.*``). The result is kept for `compose_point`.
+        the command line's ``hydra.*``).
         """
         groups, _ = self._split(overrides)
-        cfg = self.compose(groups, with_hydra=True)
-        if tuple(groups) not in self._bases:
-            task = copy.deepcopy(cfg)
-            with open_dict(task):
-                del task["hydra"]
-            self._bases[tuple(groups)] = task
-        return cfg
+        return self.compose(groups, with_hydra=True)
 
     def _split(self, overrides: Sequence[str]) -> tuple[list[str], list[str]]:
         """(group choices, value overrides), as Hydra tells them apart: a key that names a config group."""

@@ -1,0 +1,159 @@
+"""Hydra's config loader, composing each defaults list once per process and reusing it.
+
+Hydra composes a config in two steps: the defaults list (which files, from the group choices)
+merged into one config, then the value overrides (``key=value``) applied in order. The first step
+is nearly all the cost (0.15-0.3 s: reading and merging every YAML file and schema) and Hydra
+repeats it at every request: the project's pre-check, ``get_mode``, ``run``, and in a sweep the
+sweeper's ``validate_batch_is_legal`` and the launcher once per job. `ComposeOnceConfigLoader`
+keeps the merged config of each set of group choices and does only the second step per request,
+on a copy, with Hydra's own functions. Its results equal Hydra's (``tests/bench/test_config_loader.py``
+holds them equal over a corpus of command lines, errors included).
+
+Where Hydra's internals are not the ones this was written against (another minor version), the
+loader composes in full as Hydra does.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from dataclasses import dataclass
+from typing import Any
+
+from hydra import __version__ as hydra_version
+from hydra import version
+from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra._internal.defaults_list import create_defaults_list
+from hydra.conf import ConfigSourceInfo
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
+from hydra.core.utils import JobRuntime
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+__all__ = ["ComposeOnceConfigLoader"]
+
+#: The Hydra versions whose ``_load_configuration_impl`` this loader follows step by step.
+SUPPORTED_HYDRA = "1.3."
+
+
+@dataclass(frozen=True)
+class _Merged:
+    """One merged defaults list: the config before the value overrides, the choices, the search path."""
+
+    cfg: DictConfig
+    known_choices: dict[str, Any]
+    sources: list[Any]
+
+
+class ComposeOnceConfigLoader(ConfigLoaderImpl):
+    """A `ConfigLoaderImpl` that merges each distinct defaults list once (see the module's docstring)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._merged: dict[tuple, _Merged] = {}
+        self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
+        self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
+        state["_merged"], state["_lookups"] = {}, {}
+        return state
+
+    def _load_configuration_impl(
+        self,
+        config_name: str | None,
+        overrides: list[str],
+        run_mode: RunMode,
+        from_shell: bool = True,
+        validate_sweep_overrides: bool = True,
+    ) -> DictConfig:
+        if not hydra_version.startswith(SUPPORTED_HYDRA):  # pragma: no cover - another Hydra: compose in full
+            return super()._load_configuration_impl(config_name, overrides, run_mode, from_shell,
+                                                    validate_sweep_overrides)
+        self.ensure_main_config_source_available()
+        parsed = OverridesParser.create().parse_overrides(overrides=overrides)
+        fresh = None
+        lookup = self._lookups.get((config_name, _searchpath_key(parsed)))
+        if lookup is None:  # the first request with this search path: Hydra's repository, kept for lookups
+            parsed, lookup = self._parse_overrides_and_create_caching_repo(config_name, overrides)
+            self._lookups[(config_name, _searchpath_key(parsed))] = fresh = lookup
+        if validate_sweep_overrides:
+            self.validate_sweep_overrides_legal(overrides=parsed, run_mode=run_mode, from_shell=from_shell)
+        skip_missing = run_mode == RunMode.MULTIRUN
+        groups, values = _split(parsed, lookup)
+        key = (config_name, _searchpath_key(parsed), _choices_key(groups))
+        # A composition that skipped no missing choice equals the one that may skip them.
+        merged = self._merged.get((*key, skip_missing)) or (self._merged.get((*key, False)) if skip_missing else None)
+        if merged is None:  # composed in a fresh repository, as Hydra does (its cache holds nodes the merge takes)
+            repo = fresh or self._parse_overrides_and_create_caching_repo(config_name, overrides)[1]
+            defaults = create_defaults_list(repo=repo, config_name=config_name, overrides_list=parsed,
+                                            prepend_hydra=True, skip_missing=skip_missing)
+            cfg = self._compose_config_from_defaults_list(defaults=defaults.defaults, repo=repo)
+            merged = _Merged(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
+            self._merged[(*key, skip_missing)] = merged
+            self.merges += 1
+        return self._finish(copy.deepcopy(merged.cfg), merged, parsed, values, config_name)
+
+    def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
+                config_name: str | None) -> DictConfig:
+        """The second step, as Hydra 1.3 does it: struct mode, the value overrides, the ``hydra`` bookkeeping."""
+        OmegaConf.set_struct(cfg, True)
+        OmegaConf.set_readonly(cfg.hydra, False)
+        ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
+        task = []
+        for override in parsed:
+            if override.is_hydra_override():
+                cfg.hydra.overrides.hydra.append(override.input_line)
+            else:
+                cfg.hydra.overrides.task.append(override.input_line)
+                task.append(override)
+        with open_dict(cfg.hydra):
+            cfg.hydra.runtime.choices.update(merged.known_choices)
+            for name in cfg.hydra.job.env_copy:
+                cfg.hydra.job.env_set[name] = os.environ[name]
+        cfg.hydra.runtime.version = hydra_version
+        cfg.hydra.runtime.version_base = version.getbase()
+        cfg.hydra.runtime.cwd = os.getcwd()
+        cfg.hydra.runtime.config_sources = [ConfigSourceInfo(path=s.path, schema=s.scheme(), provider=s.provider)
+                                            for s in merged.sources]
+        if "name" not in cfg.hydra.job:
+            cfg.hydra.job.name = JobRuntime().get("name")
+        dirname = cfg.hydra.job.config.override_dirname
+        cfg.hydra.job.override_dirname = get_overrides_dirname(
+            overrides=task, kv_sep=dirname.kv_sep, item_sep=dirname.item_sep, exclude_keys=dirname.exclude_keys)
+        cfg.hydra.job.config_name = config_name
+        return cfg
+
+
+def _split(parsed: list[Override], repo: Any) -> tuple[list[Override], list[Override]]:
+    """(group choices, value overrides) as Hydra's defaults list tells them apart; sweeps are in neither."""
+    groups, values = [], []
+    for override in parsed:
+        if override.is_sweep_override():
+            continue
+        is_value = isinstance(override.value(), dict) or not repo.group_exists(override.key_or_group)
+        (values if is_value else groups).append(override)
+    return groups, values
+
+
+def _choices_key(groups: list[Override]) -> tuple:
+    """What decides the defaults list: the last choice per group, the deletions, the appends in order."""
+    chosen: dict[str, str] = {}
+    deleted: dict[str, str] = {}
+    appended: list[str] = []
+    for override in groups:
+        line = str(override.input_line)
+        if override.is_delete():
+            deleted[override.get_key_element()] = line
+        elif override.is_add() or override.is_force_add():
+            appended.append(line)
+        else:
+            chosen[override.get_key_element()] = line
+    return tuple(sorted(chosen.items())), tuple(sorted(deleted.items())), tuple(appended)
+
+
+def _searchpath_key(parsed: list[Override]) -> str | None:
+    """The command line's ``hydra.searchpath`` (the first one, as Hydra reads it): it changes which files exist."""
+    return next((str(o.input_line) for o in parsed if o.get_key_element() == "hydra.searchpath"), None)
