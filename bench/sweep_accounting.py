@@ -135,11 +135,7 @@ def account_for_interrupted_runs(sweep_dir: Path, reason: str, *, settle_s: floa
         time.sleep(0.2)
     done = []
     for run_dir in unrecorded():
-        metrics = {"reached_goal": False, "failure": reason, "steps": 0, "duration_s": 0.0}
-        tmp = run_dir / "metrics.json.tmp"
-        tmp.write_text(json.dumps(metrics, indent=2, sort_keys=True) + "\n")
-        os.replace(tmp, run_dir / "metrics.json")
-        append_trial_row(Path(sweep_dir), trial_row_from_run_dir(run_dir, sweep_dir=Path(sweep_dir)))
+        record_interrupted_run(run_dir, Path(sweep_dir), reason)
         done.append(run_dir)
     # a trial stopped by the Ctrl-C in its loop writes its own metrics.json, then ends before its row
     with_rows = _run_dirs_with_rows(Path(sweep_dir))
@@ -149,6 +145,20 @@ def account_for_interrupted_runs(sweep_dir: Path, reason: str, *, settle_s: floa
             append_trial_row(Path(sweep_dir), trial_row_from_run_dir(run_dir, sweep_dir=Path(sweep_dir)))
             done.append(run_dir)
     return done
+
+
+def record_interrupted_run(run_dir: Path, sweep_dir: Path, reason: str, *, gather: bool = True) -> None:
+    """Give ``run_dir`` (started, no ``metrics.json``) the metrics of a failed trial with ``reason``, and its row.
+
+    ``gather=False`` (a sweep's worker): write the row file only, the tables are gathered later.
+    """
+    from bench.results_table import append_trial_row, trial_row_from_run_dir
+
+    metrics = {"reached_goal": False, "failure": reason, "steps": 0, "duration_s": 0.0}
+    tmp = run_dir / "metrics.json.tmp"
+    tmp.write_text(json.dumps(metrics, indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, run_dir / "metrics.json")
+    append_trial_row(Path(sweep_dir), trial_row_from_run_dir(run_dir, sweep_dir=Path(sweep_dir)), gather=gather)
 
 
 def _run_dirs_with_rows(sweep_dir: Path) -> set[Path]:

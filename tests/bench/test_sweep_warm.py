@@ -1,0 +1,121 @@
+"""Sweeps through the warm launcher (``hydra/launcher=warm``): the basic launcher's rows, and stops."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from bench.results_table import load_results
+from bench.sweep_benchmark import compare_tables
+
+pytestmark = pytest.mark.integration  # each test runs `python -m bench -m` in a subprocess
+
+WARM = ["hydra/launcher=warm", "hydra.launcher.n_jobs=2"]
+
+
+def _sweep(tmp_path, name, *args):
+    sweep = tmp_path / name
+    proc = subprocess.run([sys.executable, "-m", "bench", "-m", *args, "log_mcap=false", "progress=false",
+                           f"hydra.sweep.dir={sweep}"], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    return proc, sweep
+
+
+def test_the_warm_launcher_gives_the_basic_launchers_rows(tmp_path):
+    """RRT-sampling's metrics differ seed by seed: each seed's row must be the basic launcher's."""
+    point = ["sim=kinematic", "method=rrt", "seed=0,1,2", "max_duration_s=8"]
+    warm, warm_dir = _sweep(tmp_path, "warm", *WARM, *point)
+    basic, basic_dir = _sweep(tmp_path, "basic", *point)
+    assert warm.returncode == 0 and basic.returncode == 0, warm.stderr + basic.stderr
+    assert "Traceback" not in warm.stderr
+    assert warm.stderr.count("[sweep] trial #") == 3 and "Sweep" in warm.stdout
+    a, b = load_results(warm_dir), load_results(basic_dir)
+    assert len(a) == 3 and compare_tables(a, b) == []
+    assert a["tracking_error_follower_rms_m"].nunique() == 3  # the seeds really differ
+    for run_dir in warm_dir.glob("[0-9]*_*"):
+        assert {"config.yaml", "hydra.yaml", "overrides.yaml"} <= {p.name for p in (run_dir / ".hydra").iterdir()}
+    assert json.loads((warm_dir / "sweep_points.json").read_text())["planned"] == 3
+
+
+def test_a_failed_trial_in_a_worker_is_a_row_and_the_sweep_goes_on(tmp_path):
+    proc, sweep = _sweep(tmp_path, "sweep", *WARM, "sim=kinematic", "seed=0,1,2", "max_duration_s=0.5,200")
+    assert proc.returncode == 0, proc.stderr
+    table = load_results(sweep)
+    assert len(table) == 6
+    assert (table["failure"].dropna().str.startswith("time limit")).sum() == 3 and table["reached_goal"].sum() == 3
+
+
+def _start_mpc_sweep(tmp_path, settle_s=1.0):
+    sweep = tmp_path / "sweep"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bench", "-m", *WARM, "seed=range(6)", "sim=kinematic", "method=mpc",
+         "log_mcap=false", "progress=false", f"hydra.sweep.dir={sweep}"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=tmp_path, start_new_session=True,
+    )  # SLQ MPC: trials of seconds, so the stop lands inside some of them
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and len(list(sweep.glob("[0-9]*_*"))) < 2:
+        time.sleep(0.2)
+    time.sleep(settle_s)
+    workers = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
+                                              text=True).stdout.split()]
+    assert len(workers) == 2, "two warm workers expected"
+    return proc, sweep, workers
+
+
+def _assert_every_started_trial_recorded(sweep):
+    started = [d for d in sweep.glob("[0-9]*_*") if d.is_dir()]
+    assert started
+    for run_dir in started:
+        metrics = json.loads((run_dir / "metrics.json").read_text())  # finished before the stop, or stopped by it
+        assert metrics["reached_goal"] or metrics["failure"].startswith(("interrupted", "time limit")), metrics
+    assert len(list((sweep / "rows").glob("*.json"))) == len(started)
+
+
+def _wait_gone(workers, timeout_s=30.0):
+    deadline = time.monotonic() + timeout_s
+    alive = workers
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.3)
+        alive = [w for w in alive if _running(w)]
+    for w in alive:  # do not leave them behind if the test fails
+        os.kill(w, signal.SIGKILL)
+    return alive
+
+
+@pytest.mark.parametrize(("signum", "status", "group"), [
+    (signal.SIGTERM, 143, False),  # a scheduler stops the sweep's process only
+    (signal.SIGINT, 130, True),    # a terminal's Ctrl-C reaches the whole process group
+])
+def test_a_stop_of_the_sweep_stops_its_workers_and_every_started_trial_has_a_row(tmp_path, signum, status, group):
+    proc, sweep, workers = _start_mpc_sweep(tmp_path)
+    if group:
+        os.killpg(proc.pid, signum)
+    else:
+        proc.send_signal(signum)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == status, err
+    assert "Traceback" not in err
+    assert not _wait_gone(workers, 5.0), "warm workers outlived the sweep"
+    _assert_every_started_trial_recorded(sweep)
+
+
+def test_warm_workers_end_when_the_sweep_is_killed(tmp_path):
+    """``kill -9`` of the sweep: its workers stop their trials (outputs and rows written) and exit."""
+    proc, sweep, workers = _start_mpc_sweep(tmp_path, settle_s=3.0)  # the trials are in their loops
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not _wait_gone(workers), "warm workers outlived the sweep"
+    started = [d for d in sweep.glob("[0-9]*_*") if d.is_dir()]
+    assert all((d / "metrics.json").is_file() for d in started), [sorted(p.name for p in d.iterdir()) for d in started]
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
