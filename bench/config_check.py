@@ -40,6 +40,8 @@ IMPLEMENTATION_GROUPS = ("method", "sim", "sync", "ik", "planner")
 OPTIONAL_GROUPS = ("experiment", "local")
 #: Groups whose schema's every key must be set by the chosen file (others are filled by the harness).
 REQUIRED_KEYS_GROUPS = ("scenario", "robot")
+#: The project's warm-worker launcher (``hydra/launcher=warm``), whose settings are checked here.
+WARM_LAUNCHER = "hydra_plugins.lf_bench_launcher."
 #: Hydra's settings whose empty value would write into the working directory.
 _FOLDER_KEYS = ("hydra.run.dir", "hydra.sweep.dir")
 _ABSENT = object()  # what OmegaConf.select returns for a key the config lacks
@@ -72,6 +74,7 @@ def check_command_line(argv: Sequence[str], *, reuse_hydra: bool = False) -> lis
         _check_override_kinds(composer, parsed, cl.multirun)
         fixed = [o.input_line for o in parsed if not o.is_sweep_override()]  # all of them without -m
         base = composer.compose_choices(fixed)
+        _check_launcher(base)
         params = OmegaConf.to_container(base.hydra.sweeper.params) if base.hydra.sweeper.get("params") else None
         if base.hydra.sweeper.get("_target_") == BASIC_SWEEPER:
             points = sweep_points(params if cl.multirun else None, parsed, composer.group_options)
@@ -199,6 +202,20 @@ def _check_hydra_overrides(cl: CommandLine) -> None:
         if override.key_or_group in _FOLDER_KEYS and not str(override.value()).strip():
             why = "is empty: give a folder (outputs would land in the working directory)"
             raise ConfigError(override.key_or_group, why)
+
+
+def _check_launcher(base: DictConfig) -> None:
+    """``hydra/launcher=warm``: its settings in range (Hydra would only fail when the sweep starts, in a traceback)."""
+    launcher = base.hydra.get("launcher")
+    if launcher is None or not str(launcher.get("_target_", "")).startswith(WARM_LAUNCHER):
+        return
+    from hydra_plugins.lf_bench_launcher.warm_launcher import check_settings
+
+    try:
+        check_settings(n_jobs=launcher.n_jobs, start_method=launcher.start_method, stop_grace_s=launcher.stop_grace_s)
+    except ValueError as exc:
+        key, _, problem = str(exc).partition(": ")
+        raise ConfigError(key, problem) from None
 
 
 def _check_override_kinds(composer: ConfigComposer, parsed: Sequence[Override], multirun: bool) -> None:

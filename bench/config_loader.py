@@ -53,12 +53,28 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         super().__init__(*args, **kwargs)
         self._merged: dict[tuple, _Merged] = {}
         self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
+        self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
         self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
+
+    def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
+        """A sweep job's config; the second request for the same job gets the first one's composition.
+
+        Hydra's sweeper composes every job once to validate the batch (and drops the result), then
+        the launcher composes it again to run it: the config is handed over once instead (also to
+        a forked worker, which inherits it). A third request composes afresh.
+        """
+        key = (id(master_config), tuple(sweep_overrides))
+        handed = self._sweep_jobs.pop(key, None)
+        if handed is not None:
+            return handed
+        cfg = super().load_sweep_config(master_config, sweep_overrides)
+        self._sweep_jobs[key] = cfg
+        return cfg
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
-        state["_merged"], state["_lookups"] = {}, {}
+        state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
         return state
 
     def _load_configuration_impl(

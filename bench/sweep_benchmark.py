@@ -1,15 +1,19 @@
-"""Time one sweep run in parallel (joblib launcher) and sequentially (basic launcher), then its report.
+"""Time one sweep run in parallel (warm or joblib launcher) and sequentially (basic launcher), then its report.
 
 ``python -m bench.sweep_benchmark`` runs ``python -m bench -m method=png,rrt,mpc seed='range(10)' sim=kinematic``
-(30 kinematic trials) twice, into ``<out>/joblib`` and ``<out>/sequential``, checks that both
+(30 kinematic trials) twice, into ``<out>/<launcher>`` and ``<out>/sequential``, checks that both
 sweeps produced the same trials with the same results (parallel trials must not change a
-result), times ``python -m bench.report`` on the parallel sweep and prints::
+result), times ``python -m bench.report`` on the parallel sweep and prints, with the load average
+beside each sweep::
 
-    sequential  61.2 s   30 trials
-    joblib      33.0 s   30 trials (2 jobs)
-    speed-up    1.85x
+    warm        12.4 s   30 trials (2 jobs); trials' own 19.8 s; beyond them 0.083 s a trial  load 2.1
+    sequential  22.9 s   30 trials; trials' own 19.5 s; beyond them 0.113 s a trial  load 2.3
+    speed-up    1.85x (sequential / warm)
     report       3.9 s
 
+"Beyond them" is the sweep's wall time less the trials' own ``wall_time_s`` (divided among the
+workers for a parallel sweep), per trial: what the harness costs around the trials.
+``--launcher joblib`` times Hydra's joblib launcher instead of the warm one.
 Exit status 0 when both sweeps completed (whatever the speed-up), 1 otherwise.
 """
 
@@ -42,11 +46,14 @@ class SweepTiming:
     """One timed sweep.
 
     Attributes:
-        launcher: ``"joblib"`` or ``"basic"``.
+        launcher: ``"warm"``, ``"joblib"`` or ``"basic"``.
         sweep_dir: Where the sweep wrote its runs and table.
         wall_s: Wall time of the whole ``python -m bench -m`` process [s].
         returncode: Its exit status.
         trials: Rows in its results table.
+        own_s: The trials' own wall times (``wall_time_s``) summed [s].
+        jobs: Worker processes (1 for the basic launcher).
+        load: One-minute load average just before the sweep started.
     """
 
     launcher: str
@@ -54,11 +61,25 @@ class SweepTiming:
     wall_s: float
     returncode: int
     trials: int
+    own_s: float = float("nan")
+    jobs: int = 1
+    load: float = float("nan")
+
+    @property
+    def beyond_s(self) -> float:
+        """Per trial, the sweep's wall time beyond the trials' own, the latter shared among the workers [s]."""
+        return (self.wall_s - self.own_s / self.jobs) / self.trials if self.trials else float("nan")
+
+    def line(self, label: str) -> str:
+        """One printed line: wall, trials, their own time, what is beyond it, the load."""
+        jobs = f" ({self.jobs} jobs)" if self.launcher != "basic" else ""
+        return (f"{label:<11} {self.wall_s:6.1f} s   {self.trials} trials{jobs}; trials' own {self.own_s:.1f} s; "
+                f"beyond them {self.beyond_s:.3f} s a trial  load {self.load:.2f}  -> {self.sweep_dir}")
 
 
 def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int | None,
-              overrides: Sequence[str] = (), blas_threads: int | None = 1) -> SweepTiming:
-    """Run the sweep with the joblib launcher (``jobs`` workers) or, with ``jobs=None``, sequentially.
+              overrides: Sequence[str] = (), blas_threads: int | None = 1, launcher: str = "joblib") -> SweepTiming:
+    """Run the sweep with ``launcher`` (``warm`` or ``joblib``, ``jobs`` workers) or, with ``jobs=None``, sequentially.
 
     ``blas_threads`` caps the BLAS/OpenMP threads of the trial processes (``None``: library default).
     One thread each is the fair comparison: otherwise a "sequential" sweep whose MPC trials run
@@ -67,11 +88,12 @@ def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int 
     command = [sys.executable, "-m", "bench", "-m", f"method={','.join(methods)}", f"seed=range({seeds})",
                f"hydra.sweep.dir={sweep_dir}", "progress=false", *overrides]
     if jobs is not None:
-        command += ["hydra/launcher=joblib", f"hydra.launcher.n_jobs={jobs}"]
+        command += [f"hydra/launcher={launcher}", f"hydra.launcher.n_jobs={jobs}"]
     env = dict(os.environ)
     if blas_threads is not None:
         for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             env[name] = str(blas_threads)
+    load = os.getloadavg()[0]
     tic = time.perf_counter()
     done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False,
                           env=env)
@@ -80,12 +102,15 @@ def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int 
         tail = done.stderr.strip().splitlines()[-3:]
         print(f"sweep_benchmark: {' '.join(command)} failed ({done.returncode}): {' / '.join(tail)}",
               file=sys.stderr)
+    trials, own = 0, float("nan")
     try:
-        trials = len(load_results(sweep_dir)) if sweep_dir.is_dir() else 0
-    except ResultsError as exc:
+        if sweep_dir.is_dir():
+            table = load_results(sweep_dir)
+            trials, own = len(table), float(table["wall_time_s"].sum())
+    except (ResultsError, KeyError) as exc:
         print(f"sweep_benchmark: {exc}", file=sys.stderr)
-        trials = 0
-    return SweepTiming("joblib" if jobs is not None else "basic", sweep_dir, wall, done.returncode, trials)
+    return SweepTiming(launcher if jobs is not None else "basic", sweep_dir, wall, done.returncode, trials, own,
+                       jobs or 1, load)
 
 
 def compare_tables(a: pd.DataFrame, b: pd.DataFrame) -> list[str]:
@@ -116,9 +141,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench.sweep_benchmark", description=__doc__.split("\n\n")[0])
     parser.add_argument("--methods", default="png,rrt,mpc", help="comma-separated methods (default png,rrt,mpc)")
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per method (default 10)")
-    parser.add_argument("--jobs", type=int, default=2, help="joblib workers (default 2)")
+    parser.add_argument("--jobs", type=int, default=2, help="parallel workers (default 2)")
+    parser.add_argument("--launcher", choices=("warm", "joblib"), default="warm",
+                        help="the parallel sweep's Hydra launcher (default warm)")
     parser.add_argument("--out", type=Path, default=None, help="directory for both sweeps (default: a temp dir)")
-    parser.add_argument("--skip-sequential", action="store_true", help="time only the joblib sweep")
+    parser.add_argument("--skip-sequential", action="store_true", help="time only the parallel sweep")
     parser.add_argument("--blas-threads", type=int, default=1,
                         help="BLAS/OpenMP threads per trial process, 0 for the library default (default 1)")
     parser.add_argument("overrides", nargs="*",
@@ -134,16 +161,16 @@ def main(argv: list[str] | None = None) -> int:
           f"BLAS threads per trial: {args.blas_threads or 'default'}")
 
     threads = args.blas_threads if args.blas_threads > 0 else None
-    parallel = run_sweep(out / "joblib", methods=methods, seeds=args.seeds, jobs=args.jobs, overrides=args.overrides,
-                         blas_threads=threads)
-    print(f"joblib      {parallel.wall_s:6.1f} s   {parallel.trials} trials ({args.jobs} jobs) -> {parallel.sweep_dir}")
+    parallel = run_sweep(out / args.launcher, methods=methods, seeds=args.seeds, jobs=args.jobs,
+                         overrides=args.overrides, blas_threads=threads, launcher=args.launcher)
+    print(parallel.line(args.launcher))
     ok = parallel.returncode == 0 and parallel.trials == expected
     if not args.skip_sequential:
         sequential = run_sweep(out / "sequential", methods=methods, seeds=args.seeds, jobs=None,
                                overrides=args.overrides, blas_threads=threads)
-        print(f"sequential  {sequential.wall_s:6.1f} s   {sequential.trials} trials  -> {sequential.sweep_dir}")
+        print(sequential.line("sequential"))
         ok &= sequential.returncode == 0 and sequential.trials == expected
-        print(f"speed-up    {sequential.wall_s / parallel.wall_s:.2f}x")
+        print(f"speed-up    {sequential.wall_s / parallel.wall_s:.2f}x (sequential / {args.launcher})")
         if ok:
             problems = compare_tables(load_results(parallel.sweep_dir), load_results(sequential.sweep_dir))
             print("results     identical (timing metrics aside)" if not problems

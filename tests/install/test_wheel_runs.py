@@ -64,6 +64,8 @@ def test_a_wheel_built_without_a_compiler_runs_a_trial_from_an_empty_folder(tmp_
     assert (site / "sims" / "assets" / "turtlebot3_waffle_pi_omx.urdf").is_file()
     assert sorted(p.name for p in (site / "bench" / "conf" / "local").iterdir()) == ["README.md"]
     assert not list(site.glob("methods/ik/_sqp_kernel*"))
+    assert (site / "hydra_plugins" / "lf_bench_launcher" / "warm_launcher.py").is_file()  # hydra/launcher=warm
+    assert not (site / "hydra_plugins" / "__init__.py").exists()  # a namespace, shared with Hydra's other plugins
 
     proc = subprocess.run(
         [sys.executable, "-c", RUN, str(empty / "run")], env={**env, "PYTHONPATH": str(site)}, cwd=empty,

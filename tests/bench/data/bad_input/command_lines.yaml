@@ -29,7 +29,11 @@
 - args: gamma=${oc.env:HOME}
   error: 'error: gamma: ${oc.env:HOME} gives: must be a number, got ''/root'''
 - args: -m hydra/launcher=nonexistent seed=0,1
-  error: 'error: hydra/launcher: unknown choice ''nonexistent''; allowed: basic, joblib, submitit_local, submitit_slurm'
+  error: 'error: hydra/launcher: unknown choice ''nonexistent''; allowed: basic, joblib, submitit_local, submitit_slurm, warm'
+- args: -m hydra/launcher=warm hydra.launcher.n_jobs=0 seed=0,1
+  error: 'error: hydra.launcher.n_jobs: 0 is not allowed; give a number of workers >= 1, or -1 for one per core'
+- args: -m hydra/launcher=warm hydra.launcher.start_method=threads seed=0,1
+  error: 'error: hydra.launcher.start_method: ''threads'' is not allowed; one of auto, fork, forkserver, spawn'
 - args: --config-dir /nonexistent/lab_conf scenario=my_world
   error: 'error: --config-dir: /nonexistent/lab_conf does not exist; give a folder holding your own config groups (scenario/, robot/, ...)'
 - args: -m hydra.sweeper.params.gamma=0.3,1.5

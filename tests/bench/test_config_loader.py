@@ -1,0 +1,74 @@
+"""`ComposeOnceConfigLoader` composes what Hydra's own loader composes, merging each defaults list once."""
+
+import pytest
+from hydra._internal.config_loader_impl import ConfigLoaderImpl
+from hydra._internal.hydra import Hydra
+from hydra._internal.utils import create_config_search_path
+from hydra.core.global_hydra import GlobalHydra
+from hydra.types import RunMode
+from omegaconf import OmegaConf
+
+from bench.config_loader import ComposeOnceConfigLoader
+from bench.config_schema import register_schemas
+from bench.project_files import CONF_DIR
+
+#: Command lines of every kind: group choices, values, Hydra's own keys, appends, deletions, presets, errors.
+CASES = [
+    [], ["sim=kinematic"], ["sim=kinematic", "seed=3"], ["seed=3", "method=mpc", "sim=kinematic"],
+    ["method=mpc", "sim=kinematic", "seed=3"], ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
+    ["hydra/launcher=warm", "hydra.launcher.n_jobs=2"], ["experiment=paper"], ["~experiment"],
+    ["+hardware.robots.robot1.port=x"], ["hydra.mode=RUN"], ["sim=kinematic", "hydra.mode=MULTIRUN"],
+    ["hydra.searchpath=[file:///nonexistent]"], ["method.speed_mps=0.2"], ["scenario=doorway", "planner=prm"],
+    ["method=png,rrt", "seed=1"], ["seed=range(3)"], ["method=nope"], ["nokey=1"], ["method.speed_mps=abc"],
+    ["sim=kinematic", "sim=pybullet"], ["hydra.run.dir=/tmp/x", "reference=exact"],
+]
+
+
+def _compose(loader, overrides, mode):
+    try:
+        cfg = loader.load_configuration("config", list(overrides), mode)
+    except Exception as exc:  # noqa: BLE001 - the error must be Hydra's own, the same type and text
+        return f"{type(exc).__name__}: {exc}"
+    flags = (OmegaConf.is_struct(cfg), OmegaConf.is_readonly(cfg.hydra), OmegaConf.get_type(cfg).__name__)
+    return OmegaConf.to_yaml(cfg), flags
+
+
+@pytest.fixture(scope="module")
+def loaders():
+    register_schemas()
+    path = create_config_search_path(str(CONF_DIR))
+    reference, ours = ConfigLoaderImpl(path), ComposeOnceConfigLoader(path)
+    GlobalHydra.instance().clear()
+    Hydra(task_name="test", config_loader=reference)
+    yield reference, ours
+    GlobalHydra.instance().clear()
+
+
+@pytest.mark.parametrize("mode", [RunMode.RUN, RunMode.MULTIRUN])
+def test_every_case_composes_as_hydra_composes_it(loaders, mode):
+    reference, ours = loaders
+    for overrides in CASES:
+        assert _compose(ours, overrides, mode) == _compose(reference, overrides, mode), overrides
+
+
+def test_one_merge_serves_the_check_get_mode_and_run():
+    register_schemas()
+    loader = ComposeOnceConfigLoader(create_config_search_path(str(CONF_DIR)))
+    loader.load_configuration("config", ["sim=kinematic"], RunMode.RUN)  # the pre-check
+    loader.load_configuration("config", ["sim=kinematic"], RunMode.MULTIRUN, validate_sweep_overrides=False)
+    cfg = loader.load_configuration("config", ["sim=kinematic", "hydra.mode=RUN"], RunMode.RUN)  # Hydra's run
+    assert loader.merges == 1 and cfg.sim.name == "kinematic" and cfg.hydra.overrides.hydra == ["hydra.mode=RUN"]
+    loader.load_configuration("config", ["seed=4", "sim=kinematic"], RunMode.RUN)  # another seed: no new merge
+    assert loader.merges == 1
+    loader.load_configuration("config", ["sim=kinematic", "method=rrt"], RunMode.RUN)
+    assert loader.merges == 2
+
+
+def test_a_sweep_job_composed_to_validate_is_handed_to_its_launcher_once():
+    register_schemas()
+    loader = ComposeOnceConfigLoader(create_config_search_path(str(CONF_DIR)))
+    master = loader.load_configuration("config", ["sim=kinematic", "seed=0,1"], RunMode.MULTIRUN)
+    first = loader.load_sweep_config(master, ["seed=1"])  # the sweeper's validation
+    second = loader.load_sweep_config(master, ["seed=1"])  # the launcher's job
+    third = loader.load_sweep_config(master, ["seed=1"])
+    assert second is first and third is not first and third.seed == 1 == first.seed
