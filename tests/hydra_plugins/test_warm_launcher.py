@@ -22,8 +22,8 @@ def _task(cfg):
     return cfg.x * 10, os.getpid()
 
 
-@pytest.fixture
-def launcher(tmp_path):
+@pytest.fixture(params=["fork"])
+def launcher(tmp_path, request):
     (tmp_path / "conf").mkdir()
     (tmp_path / "conf" / "config.yaml").write_text("x: 0\n")
     with initialize_config_dir(config_dir=str(tmp_path / "conf"), version_base="1.3"):
@@ -33,7 +33,7 @@ def launcher(tmp_path):
         with open_dict(cfg):
             cfg.hydra.mode = RunMode.MULTIRUN
             cfg.hydra.job.config_name = "config"
-        launcher = WarmLauncher(n_jobs=2, stop_grace_s=5)
+        launcher = WarmLauncher(n_jobs=2, start_method=request.param, stop_grace_s=5)
         context = HydraContext(config_loader=GlobalHydra.instance().config_loader(), callbacks=Callbacks(cfg))
         launcher.setup(hydra_context=context, task_function=_task, config=cfg)
         yield launcher
@@ -41,6 +41,7 @@ def launcher(tmp_path):
             launcher._pool.close()
 
 
+@pytest.mark.parametrize("launcher", ["fork", "spawn"], indirect=True)
 def test_jobs_run_on_two_warm_workers_and_return_in_order(launcher, tmp_path):
     rets = launcher.launch([["x=1"], ["x=4"], ["x=5"], ["x=6"], ["x=7"]], initial_job_idx=0)
     assert [r.return_value[0] for r in rets] == [10, 40, 50, 60, 70]
