@@ -9,8 +9,6 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
-
 from bench.deferred_interrupt import deferred_interrupt
 from bench.provenance import provenance
 from bench.stop_signals import last_stop_signal, signal_name
@@ -79,12 +77,57 @@ def write_outputs(run_dir: Path, outcome: TrialOutcome) -> None:
     """
     metrics = run_dir / "metrics.json"
     if outcome.records:
-        frame = pd.DataFrame([r.to_row() for r in outcome.records])
         series = run_dir / "timeseries.parquet"
-        frame.to_parquet(series.with_suffix(".parquet.tmp"), index=False)
+        write_series(series.with_suffix(".parquet.tmp"), [r.to_row() for r in outcome.records])
         os.replace(series.with_suffix(".parquet.tmp"), series)
     metrics.with_suffix(".json.tmp").write_text(json.dumps(_jsonable(outcome.metrics), indent=2, sort_keys=True) + "\n")
     os.replace(metrics.with_suffix(".json.tmp"), metrics)
+
+
+def write_series(path: Path, rows: list[dict[str, Any]]) -> None:
+    """Write ``rows`` (one dict per step) as Parquet, the table pandas would write for them (``index=False``).
+
+    Columns of bools, of integers, or of numbers with gaps (None, NaN: float64) are built as Arrow
+    arrays from NumPy buffers, which does not import pandas (0.2-0.3 s of a single trial's process);
+    anything else (text, a key missing from some rows) is written by pandas itself.
+    """
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    names = list(rows[0])
+    if any(row.keys() != rows[0].keys() for row in rows):  # pandas fills the gaps: leave it to pandas
+        return _write_series_with_pandas(path, rows)
+    columns = [_numeric_column([row[name] for row in rows], np, pa) for name in names]
+    if any(c is None for c in columns):
+        return _write_series_with_pandas(path, rows)
+    pq.write_table(pa.Table.from_arrays(columns, names=names), path)
+    return None
+
+
+def _numeric_column(values: list[Any], np: Any, pa: Any) -> Any:
+    """An Arrow array of ``values`` as pandas would type them (bool, int64, float64), or None for another type."""
+    n = len(values)
+    if all(isinstance(v, bool | np.bool_) for v in values):
+        bits = np.packbits(np.asarray(values, dtype=bool), bitorder="little")
+        return pa.Array.from_buffers(pa.bool_(), n, [None, pa.py_buffer(bits)])
+    if any(isinstance(v, bool | np.bool_) for v in values):
+        return None
+    if all(isinstance(v, int | np.integer) for v in values):
+        data = np.asarray(values, dtype=np.int64)
+        return pa.Array.from_buffers(pa.int64(), n, [None, pa.py_buffer(data)])
+    if all(v is None or isinstance(v, int | float | np.integer | np.floating) for v in values):
+        data = np.asarray([np.nan if v is None else v for v in values], dtype=np.float64)
+        gaps = np.isnan(data)  # pandas stores NaN as null
+        valid = pa.py_buffer(np.packbits(~gaps, bitorder="little")) if gaps.any() else None
+        return pa.Array.from_buffers(pa.float64(), n, [valid, pa.py_buffer(data)], null_count=int(gaps.sum()))
+    return None
+
+
+def _write_series_with_pandas(path: Path, rows: list[dict[str, Any]]) -> None:
+    import pandas as pd
+
+    pd.DataFrame(rows).to_parquet(path, index=False)
 
 
 #: The file a crashed trial's traceback is kept in (its row says ``crashed: <error>; see ...``).

@@ -75,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
         for mcap in (False, True):
             beyond = med[f"{label}: python -m bench sim=kinematic log_mcap={mcap}"] - floor \
                 - med[f"{label}: the trial's own wall_time_s, log_mcap={mcap}"]
-            print(f"  {label}: beyond floor and trial, log_mcap={mcap:<33} {beyond:6.3f} s")
+            print(f"  {label}: beyond floor and trial, log_mcap={str(mcap):<33} {beyond:6.3f} s")
     if args.reference:
         for mcap in (False, True):
             name = f"python -m bench sim=kinematic log_mcap={mcap}"

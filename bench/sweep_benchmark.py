@@ -6,11 +6,15 @@ sweeps produced the same trials with the same results (parallel trials must not 
 result), times ``python -m bench.report`` on the parallel sweep and prints, with the load average
 beside each sweep::
 
+    capacity    1.97x: 2 CPU burners side by side get that much more CPU than one alone
     warm        12.4 s   30 trials (2 jobs); trials' own 19.8 s; beyond them 0.083 s a trial  load 2.1
     sequential  22.9 s   30 trials; trials' own 19.5 s; beyond them 0.113 s a trial  load 2.3
-    speed-up    1.85x (sequential / warm)
+    capacity    1.95x after the sweeps
+    speed-up    1.85x (sequential / warm); 94% of the machine's parallel capacity meanwhile
     report       3.9 s
 
+The capacity line says how much a second process gains on this machine now: on cores shared
+with other work it can be near 1x, and no launcher gains more than it.
 "Beyond them" is the sweep's wall time less the trials' own ``wall_time_s`` (divided among the
 workers for a parallel sweep), per trial: what the harness costs around the trials.
 ``--launcher joblib`` times Hydra's joblib launcher instead of the warm one.
@@ -21,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -113,6 +118,25 @@ def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int 
                        jobs or 1, load)
 
 
+#: A pure-Python CPU burner (about 1 s of one core): the machine's parallel capacity is measured with it.
+_BURN = ("import time\nt = time.perf_counter()\nx = 0\nfor i in range(15_000_000): x += i\n"
+         "print(time.perf_counter() - t)")
+
+
+def parallel_capacity(jobs: int = 2) -> float:
+    """How many times more CPU ``jobs`` processes side by side get than one alone, now (``jobs`` on idle cores).
+
+    On a machine shared with other work the parallel launcher can gain no more than this; the
+    speed-up is printed beside it (and as a fraction of it).
+    """
+    def burn(n: int) -> float:
+        procs = [subprocess.Popen([sys.executable, "-c", _BURN], stdout=subprocess.PIPE, text=True) for _ in range(n)]
+        return max(float(p.communicate()[0]) for p in procs)
+
+    alone = burn(1)
+    return jobs * alone / burn(jobs)
+
+
 def compare_tables(a: pd.DataFrame, b: pd.DataFrame) -> list[str]:
     """Differences between two sweeps' results other than timing (empty when they agree)."""
     keys = [c for c in ("method", "seed") if c in a.columns and c in b.columns]
@@ -161,6 +185,8 @@ def main(argv: list[str] | None = None) -> int:
           f"BLAS threads per trial: {args.blas_threads or 'default'}")
 
     threads = args.blas_threads if args.blas_threads > 0 else None
+    capacity = [parallel_capacity(args.jobs)]
+    print(f"capacity    {capacity[0]:.2f}x: {args.jobs} CPU burners side by side get that much more CPU than one alone")
     parallel = run_sweep(out / args.launcher, methods=methods, seeds=args.seeds, jobs=args.jobs,
                          overrides=args.overrides, blas_threads=threads, launcher=args.launcher)
     print(parallel.line(args.launcher))
@@ -170,7 +196,11 @@ def main(argv: list[str] | None = None) -> int:
                                overrides=args.overrides, blas_threads=threads)
         print(sequential.line("sequential"))
         ok &= sequential.returncode == 0 and sequential.trials == expected
-        print(f"speed-up    {sequential.wall_s / parallel.wall_s:.2f}x (sequential / {args.launcher})")
+        capacity.append(parallel_capacity(args.jobs))
+        speed_up = sequential.wall_s / parallel.wall_s
+        print(f"capacity    {capacity[1]:.2f}x after the sweeps")
+        print(f"speed-up    {speed_up:.2f}x (sequential / {args.launcher}); "
+              f"{speed_up / statistics.mean(capacity):.0%} of the machine's parallel capacity meanwhile")
         if ok:
             problems = compare_tables(load_results(parallel.sweep_dir), load_results(sequential.sweep_dir))
             print("results     identical (timing metrics aside)" if not problems

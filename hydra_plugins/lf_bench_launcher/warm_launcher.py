@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import atexit
 import logging
-import multiprocessing
 import os
 import sys
 from collections.abc import Sequence
@@ -107,6 +106,8 @@ class WarmLauncher(Launcher):
 
 def resolve_start_method(start_method: str) -> str:
     """``auto`` as ``fork`` where the platform offers it (Linux), else ``spawn``."""
+    import multiprocessing
+
     if start_method != "auto":
         return start_method
     return "fork" if sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods() else "spawn"
@@ -114,6 +115,8 @@ def resolve_start_method(start_method: str) -> str:
 
 def check_settings(*, n_jobs: Any, start_method: Any, stop_grace_s: Any) -> None:
     """Raise `ValueError` naming the first setting out of range and what is allowed."""
+    import multiprocessing
+
     if not isinstance(n_jobs, int) or isinstance(n_jobs, bool) or (n_jobs < 1 and n_jobs != -1):
         raise ValueError(f"hydra.launcher.n_jobs: {n_jobs!r} is not allowed; give a number of workers >= 1, "
                          "or -1 for one per core")

@@ -12,14 +12,16 @@ from __future__ import annotations
 import os
 import pickle
 from collections.abc import Sequence
-from multiprocessing.connection import Connection
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.singleton import Singleton
 from hydra.core.utils import JobReturn, JobStatus, run_job, setup_globals
 from omegaconf import DictConfig, OmegaConf, open_dict
+
+if TYPE_CHECKING:
+    from multiprocessing.connection import Connection
 
 #: What a forked worker inherits from the launcher: (hydra_context, config, task_function).
 INHERITED: list[Any] = []

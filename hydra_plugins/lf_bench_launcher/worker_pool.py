@@ -8,17 +8,18 @@ run on. On Ctrl-C or SIGTERM of the sweep's process the workers get the same sig
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import signal
 import sys
 import time
 from collections import deque
 from collections.abc import Sequence
-from multiprocessing.connection import Connection, wait
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hydra_plugins.lf_bench_launcher import worker
+
+if TYPE_CHECKING:  # multiprocessing is imported when a pool starts: Hydra's plugin scan imports this module
+    from multiprocessing.connection import Connection
 
 
 class StoppedError(Exception):
@@ -49,6 +50,8 @@ class WorkerPool:
     """
 
     def __init__(self, n_workers: int, start_method: str, state: bytes | None, grace_s: float) -> None:
+        import multiprocessing
+
         self.n_workers = max(1, n_workers)
         self.context = multiprocessing.get_context(start_method)
         self.state = state
@@ -62,6 +65,8 @@ class WorkerPool:
             KeyboardInterrupt: Ctrl-C / SIGTERM of this process (the workers were stopped first).
             StoppedError: A job ended its worker (after the other workers were stopped).
         """
+        from multiprocessing.connection import wait
+
         queue = deque(jobs)
         results: dict[int, dict[str, Any]] = {}
         while len(self.workers) < min(self.n_workers, len(jobs)):
