@@ -98,7 +98,7 @@ class WarmLauncher(Launcher):
 
                 state = cloudpickle.dumps((self.hydra_context, self.config, self.task_function, Singleton.get_state()))
             self._pool = worker_pool.WorkerPool(self._workers(jobs), self.start_method, state, self.stop_grace_s)
-            atexit.register(self._pool.close)
+            atexit.register(self._pool.close)  # before multiprocessing's own handler, which would wait for them
         else:
             self._pool.n_workers = max(self._pool.n_workers, self._workers(jobs))
         return self._pool

@@ -51,6 +51,7 @@ class WorkerPool:
 
     def __init__(self, n_workers: int, start_method: str, state: bytes | None, grace_s: float) -> None:
         import multiprocessing
+        import multiprocessing.util  # noqa: F401 - registers its exit handler (joins children) before ours
 
         self.n_workers = max(1, n_workers)
         self.context = multiprocessing.get_context(start_method)
