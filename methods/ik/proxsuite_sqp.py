@@ -218,8 +218,6 @@ class ProxsuiteSQP(IKSolverBase):
             qp_mu_eq=check_positive("qp_mu_eq", qp_mu_eq),
         )
         self._announced = False
-        self._lower, self._upper = arm.lower.tolist(), arm.upper.tolist()
-        self._reach_dt_s, self._reach = math.nan, [math.nan] * 4
         chain = arm.revolute_chain()  # both paths take revolute joints only (the pitch is q1 + q2 + q3)
         self.path, self._path_reason = sqp_path()
         if self.path == "python":
@@ -235,6 +233,8 @@ class ProxsuiteSQP(IKSolverBase):
                 chain.ee_placement,
                 kernel.Settings(**dataclasses.asdict(self.settings)),
             )
+        # the limits once: each solve passes only q_prev and dt, and the loop builds its box itself
+        self._kernel.set_limits(arm.lower, arm.upper, arm.velocity_limit)
 
     def solve_leader(self, target_base: np.ndarray, q_prev: np.ndarray, dt_s: float) -> IKResult:
         """Solve the leader's problem (paper eqs. 3-5); see `IKSolver.solve_leader`."""
@@ -266,57 +266,32 @@ class ProxsuiteSQP(IKSolverBase):
         self, start: float, target: np.ndarray, prev: np.ndarray, dt_s: float, leader: np.ndarray | None,
         length_m: float,
     ) -> IKResult:
-        """`IKProblem.build`, the SQP loop and `IKProblem.result` on plain floats, with their arithmetic.
+        """`IKProblem.build`, the SQP loop and `IKProblem.result`, giving their results to the bit.
 
-        The problem's bounds and the judging of the answer cost more than the compiled loop itself
-        when done with NumPy on 3- and 4-vectors; here they are float loops giving the same values
-        to the bit (np.maximum/np.minimum pick the same operand as max/min on finite floats; the
-        dot products stay NumPy's, whose BLAS rounds differently from a float sum). A problem
-        whose bounds are empty, or an iterate that is not finite, takes `IKProblem` itself.
+        One call into the loop (``solve_step``, compiled or `SqpPythonLoop`) builds the box from
+        q_prev, dt and the limits it was given at construction, clips the start and the answer
+        (max/min on finite floats pick np.maximum/np.minimum's operand); the judging stays here on
+        floats (the dot products NumPy's, whose BLAS rounds differently from a float sum). A problem
+        whose bounds are empty, or an iterate that is not finite, is judged by `IKProblem` itself.
         """
         if not self._announced:
             # said at the first solve, not at construction: a later bad-input error stays the only line
             announce_path(self.path, self._path_reason)
             self._announced = True
-        if dt_s != self._reach_dt_s:
-            self._reach_dt_s, self._reach = dt_s, (self.arm.velocity_limit * dt_s).tolist()
-        # the four joints unrolled: a comprehension over zip costs more than the arithmetic
-        p0, p1, p2, p3 = prev.tolist()
-        r0, r1, r2, r3 = self._reach
-        a0, a1, a2, a3 = self._lower
-        b0, b1, b2, b3 = self._upper
-        # ``x if x > a else a`` is max(a, x), and np.maximum(a, x) on finite floats (the same operand on ties)
-        l0, l1, l2, l3 = p0 - r0, p1 - r1, p2 - r2, p3 - r3
-        l0, l1 = (l0 if l0 > a0 else a0), (l1 if l1 > a1 else a1)
-        l2, l3 = (l2 if l2 > a2 else a2), (l3 if l3 > a3 else a3)
-        h0, h1, h2, h3 = p0 + r0, p1 + r1, p2 + r2, p3 + r3
-        h0, h1 = (h0 if h0 < b0 else b0), (h1 if h1 < b1 else b1)
-        h2, h3 = (h2 if h2 < b2 else b2), (h3 if h3 < b3 else b3)
-        lo, hi = (l0, l1, l2, l3), (h0, h1, h2, h3)
         follower = leader is not None
-        if l0 > h0 or l1 > h1 or l2 > h2 or l3 > h3:
-            problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
-            return self._solve(problem, start)
-        q, iterations = self._kernel.solve(
-            target,
-            np.array((_clip(p0, l0, h0), _clip(p1, l1, h1), _clip(p2, l2, h2), _clip(p3, l3, h3))),
-            np.array(lo),
-            np.array(hi),
-            follower,
-            leader if follower else _NO_LEADER,
-            length_m,
+        q, iterations, code = self._kernel.solve_step(
+            target, prev, dt_s, follower, leader if follower else _NO_LEADER, length_m
         )
+        if code:  # empty bounds, or an iterate that is not finite: IKProblem judges it
+            problem = IKProblem.build(self.arm, target, prev, dt_s, leader, length_m if follower else None)
+            if code == 1:
+                return problem.result(self.arm, prev, self.tolerances, 0, time.perf_counter() - start)
+            return problem.result(self.arm, q, self.tolerances, iterations, time.perf_counter() - start)
         solve_time_s = time.perf_counter() - start
-        q0, q1, q2, q3 = q.tolist()
-        total = q0 + q1 + q2 + q3
-        if total - total != 0.0:  # not finite (or overflowing): IKProblem.result judges it
-            problem = IKProblem(target, prev, np.array(lo), np.array(hi), leader, length_m if follower else math.nan)
-            return problem.result(self.arm, q, self.tolerances, iterations, solve_time_s)
-        q1, q2, q3 = _clip(q1, l1, h1), _clip(q2, l2, h2), _clip(q3, l3, h3)
-        q = np.array((_clip(q0, l0, h0), q1, q2, q3))
         pos = self.arm.fk(q)
         diff = pos - target
         target_res = math.sqrt(float(diff.dot(diff)))  # ndarray.dot: the same BLAS sum as ``@``, sooner
+        _, q1, q2, q3 = q.tolist()
         pitch_res = abs(q1 + q2 + q3)
         load_res = math.nan
         tol = self.tolerances
@@ -329,7 +304,7 @@ class ProxsuiteSQP(IKSolverBase):
             status = IKStatus.TARGET_OUT_OF_REACH
         else:
             status = IKStatus.SOLVED
-        return IKResult(q, pos, target_res, load_res, pitch_res, int(iterations), solve_time_s,
+        return IKResult(q, pos, target_res, load_res, pitch_res, iterations, solve_time_s,
                         status == IKStatus.SOLVED, status)
 
     def _solve(self, problem: IKProblem, start: float) -> IKResult:
@@ -357,9 +332,3 @@ def _vector(value: object, size: int) -> np.ndarray | None:
         return None
     total = sum(arr.tolist())
     return arr if total - total == 0.0 else None  # NaN or inf (or an overflowing sum): the checks decide
-
-
-def _clip(x: float, lo: float, hi: float) -> float:
-    """min(max(x, lo), hi): np.minimum(np.maximum(x, lo), hi)'s operand on finite floats."""
-    x = lo if lo > x else x
-    return hi if hi < x else x

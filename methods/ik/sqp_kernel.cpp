@@ -1,8 +1,9 @@
 // The SQP iterations of ProxsuiteSQP (methods/ik/proxsuite_sqp.py): the arm's kinematics, ProxSuite
 // box-constrained QPs, compiled so that one solve is one call from Python.
 //
-// ProxsuiteSQP owns the problem's checks, its bounds and the judging of the answer; this module
-// runs only the iterations between them. The algorithm is the one ProxsuiteSQP's docstring
+// ProxsuiteSQP owns the problem's checks and the judging of the answer; this module runs the
+// iterations and, in solve_step, the bounds from q_prev, dt and the joint limits and the clipping
+// around them (one call per solve). The algorithm is the one ProxsuiteSQP's docstring
 // gives, and the quantities have the names they have there.
 //
 // The arm's kinematic tree (revolute joints with their placements and axes, and the
@@ -130,6 +131,52 @@ class SqpKernel {
   }
 
   const Settings& settings() const { return s_; }
+
+  // The joints' limits [rad] and speed limits [rad/s] that solve_step's bounds are built from.
+  void set_limits(const Vec4& lower, const Vec4& upper, const Vec4& velocity_limit) {
+    if (!lower.allFinite() || !upper.allFinite() || !velocity_limit.allFinite() || (lower.array() > upper.array()).any() ||
+        (velocity_limit.array() < 0.0).any()) {
+      throw std::invalid_argument("limits must be finite, lower <= upper and velocity_limit >= 0");
+    }
+    lower_ = lower;
+    upper_ = upper;
+    velocity_limit_ = velocity_limit;
+    has_limits_ = true;
+  }
+
+  // One whole solve from q_prev, the wrapper's one call: the box max(lower, q_prev - v dt) ..
+  // min(upper, q_prev + v dt), the start q_prev clipped into it, the iterations, and the answer
+  // clipped into the box; the arithmetic of IKProblem.build / start / result operand for operand.
+  // Returns (q [rad], iterations, code): code 0 solved and clipped; 1 the box is empty (q is
+  // q_prev, nothing solved); 2 the iterate is not finite (q unclipped). Codes 1 and 2 are for
+  // IKProblem to judge.
+  std::tuple<Vec4, int, int> solve_step(const Vec3& target, const Vec4& q_prev, double dt_s, bool follower,
+                                        const Vec3& leader, double length) {
+    if (!has_limits_) {
+      throw std::logic_error("solve_step needs set_limits first");
+    }
+    Vec4 lo, hi, q;
+    bool empty = false;
+    for (int i = 0; i < 4; ++i) {
+      const double reach = velocity_limit_[i] * dt_s;
+      const double l = q_prev[i] - reach, h = q_prev[i] + reach;
+      lo[i] = l > lower_[i] ? l : lower_[i];
+      hi[i] = h < upper_[i] ? h : upper_[i];
+      empty = empty || lo[i] > hi[i];
+      q[i] = clip(q_prev[i], lo[i], hi[i]);
+    }
+    if (empty) {
+      return {q_prev, 0, 1};
+    }
+    auto [q_out, iterations] = solve(target, q, lo, hi, follower, leader, length);
+    if (!q_out.allFinite()) {
+      return {q_out, iterations, 2};
+    }
+    for (int i = 0; i < 4; ++i) {
+      q_out[i] = clip(q_out[i], lo[i], hi[i]);
+    }
+    return {q_out, iterations, 0};
+  }
 
   // End-effector position [m] and translational Jacobian [m/rad] at q (base frame): joint i's
   // placement is its parent's times its own placement times the rotation about its axis; its
@@ -282,6 +329,12 @@ class SqpKernel {
   }
 
  private:
+  // min(max(x, lo), hi) with np.minimum(np.maximum(x, lo), hi)'s operand on finite floats.
+  static double clip(double x, double lo, double hi) {
+    x = lo > x ? lo : x;
+    return hi < x ? hi : x;
+  }
+
   // A closing Newton projection of the follower's iterate onto both linearised equalities.
   // The SQP stops with the load-length gap its last linearisation left, ~1e-8 m; the
   // minimum-norm step dq = A^T (A A^T)^-1 (-[pitch, gap]), A = [[0 1 1 1], g], takes it to
@@ -346,6 +399,8 @@ class SqpKernel {
   }
 
   Settings s_;
+  Vec4 lower_ = Vec4::Zero(), upper_ = Vec4::Zero(), velocity_limit_ = Vec4::Zero();
+  bool has_limits_ = false;
   int parents_[4] = {0, 0, 0, 0};
   Placement placements_[4];
   Vec3 axes_[4];
@@ -388,5 +443,11 @@ PYBIND11_MODULE(_sqp_kernel, m) {
            "End-effector position [m] and translational Jacobian [m/rad] at q, in the base frame.")
       .def("solve", &SqpKernel::solve, py::arg("target"), py::arg("q"), py::arg("lo"), py::arg("hi"),
            py::arg("follower"), py::arg("leader"), py::arg("length"),
-           "SQP iterations from q inside [lo, hi]; returns (q [rad], iterations).");
+           "SQP iterations from q inside [lo, hi]; returns (q [rad], iterations).")
+      .def("set_limits", &SqpKernel::set_limits, py::arg("lower"), py::arg("upper"), py::arg("velocity_limit"),
+           "Joint limits [rad] and speed limits [rad/s] for solve_step.")
+      .def("solve_step", &SqpKernel::solve_step, py::arg("target"), py::arg("q_prev"), py::arg("dt_s"),
+           py::arg("follower"), py::arg("leader"), py::arg("length"),
+           "A whole solve from q_prev: bounds, clipped start, iterations, clipped answer; returns "
+           "(q [rad], iterations, code): 0 done, 1 empty bounds (q = q_prev), 2 iterate not finite.");
 }

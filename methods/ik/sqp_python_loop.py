@@ -80,6 +80,48 @@ class SqpPythonLoop:
         self._results = {n_eq: qp.results for n_eq, qp in self._qps.items()}
         self._restore_qp = self._new_qp(0, None)
 
+    def set_limits(self, lower: np.ndarray, upper: np.ndarray, velocity_limit: np.ndarray) -> None:
+        """Joint limits [rad] and speed limits [rad/s] that `solve_step` builds its box from."""
+        self._limits = (
+            np.asarray(lower, dtype=float).tolist(),
+            np.asarray(upper, dtype=float).tolist(),
+            np.asarray(velocity_limit, dtype=float),
+        )
+
+    def solve_step(
+        self,
+        target: np.ndarray,
+        q_prev: np.ndarray,
+        dt_s: float,
+        follower: bool,
+        leader: np.ndarray,
+        length: float,
+    ) -> tuple[np.ndarray, int, int]:
+        """A whole solve from ``q_prev``, the kernel's ``solve_step``: box, clipped start, `solve`, clipped answer.
+
+        The box is max(lower, q_prev - v dt) .. min(upper, q_prev + v dt), per joint in [rad], with
+        the operands `IKProblem.build`, ``start`` and ``result`` pick on finite floats.
+
+        Returns:
+            (q [rad], iterations, code): code 0 solved and clipped; 1 the box is empty (q is
+            ``q_prev``, nothing solved); 2 the iterate is not finite (q unclipped).
+        """
+        lower, upper, velocity = self._limits
+        reach = (velocity * dt_s).tolist()
+        lo, hi, start = [], [], []
+        for p, r, a, b in zip(q_prev.tolist(), reach, lower, upper, strict=True):
+            low, high = p - r, p + r
+            low, high = (low if low > a else a), (high if high < b else b)
+            lo.append(low)
+            hi.append(high)
+            start.append(_clip(p, low, high))
+        if any(low > high for low, high in zip(lo, hi, strict=True)):
+            return q_prev, 0, 1
+        q, iterations = self.solve(target, np.array(start), np.array(lo), np.array(hi), follower, leader, length)
+        if not np.isfinite(q).all():
+            return q, iterations, 2
+        return np.array([_clip(x, low, high) for x, low, high in zip(q.tolist(), lo, hi, strict=True)]), iterations, 0
+
     def solve(
         self,
         target: np.ndarray,
@@ -276,3 +318,9 @@ def _onto_equalities(
     if (q_new < lo).any() or (q_new > hi).any():
         return q
     return q_new
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """min(max(x, lo), hi): np.minimum(np.maximum(x, lo), hi)'s operand on finite floats."""
+    x = lo if lo > x else x
+    return hi if hi < x else x

@@ -132,3 +132,29 @@ def test_solver_settings_reach_the_kernel():
     assert one.iterations == 1
     assert many.iterations > 1
     assert many.target_residual_m < one.target_residual_m
+
+
+def test_solve_step_is_the_box_the_clipped_start_solve_and_the_clipped_answer():
+    from bench.ik_benchmark import role_problems
+    from methods.ik.ik_problem import IKProblem
+    from methods.ik.sqp_python_loop import SqpPythonLoop, SqpSettings
+
+    a = arm()
+    fields = SqpSettings.__dataclass_fields__
+    compiled, python = kernel_of(a), SqpPythonLoop(a, SqpSettings(*[getattr(SETTINGS, f) for f in fields]))
+    with pytest.raises(RuntimeError, match="set_limits"):
+        compiled.solve_step(np.zeros(3), np.zeros(4), 0.08, False, np.zeros(3), 0.0)
+    with pytest.raises(ValueError, match="lower <= upper"):
+        compiled.set_limits(a.upper, a.lower, a.velocity_limit)
+    none = np.zeros(3)
+    for loop in (compiled, python):
+        loop.set_limits(a.lower, a.upper, a.velocity_limit)
+        for target, q_prev, dt_s in role_problems("random", "leader")[:20]:
+            p = IKProblem.build(a, target, q_prev, dt_s)
+            q_ref, it_ref = loop.solve(target, p.start(), p.box_lower, p.box_upper, False, none, 0.0)
+            q_ref = np.minimum(np.maximum(q_ref, p.box_lower), p.box_upper)
+            q, iterations, code = loop.solve_step(target, q_prev, dt_s, False, none, 0.0)
+            assert code == 0 and iterations == it_ref and np.array_equal(q, q_ref)
+        q_out = a.upper + 0.5  # beyond the limits by more than a step: the box is empty, nothing solved
+        q, iterations, code = loop.solve_step(np.array([0.2, 0.0, 0.2]), q_out, 0.08, False, none, 0.0)
+        assert code == 1 and iterations == 0 and np.array_equal(q, q_out)
