@@ -6,11 +6,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from methods.quick_init import quick_init
 from methods.robot_state import Pose2D
 
 ROBOTS = ("robot1", "robot2")
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotStepRecord:
     """What one robot did in one control step (world frame, SI units).
@@ -61,6 +63,7 @@ class RobotStepRecord:
         return float(np.linalg.norm(self.ee - self.ee_reference))
 
 
+@quick_init
 @dataclass(frozen=True)
 class StepRecord:
     """Both robots' records of one control step plus the rod and solver figures.

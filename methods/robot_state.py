@@ -7,10 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from methods.quick_init import quick_init
+
 #: Number of arm joints of the OpenMANIPULATOR-X (the gripper is not commanded by the harness).
 ARM_DOF = 4
 
 
+@quick_init
 @dataclass(frozen=True)
 class Pose2D:
     """Pose of a mobile base (its ``base_footprint`` frame) in the world plane.
@@ -63,6 +66,7 @@ def wrap_angle(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotCommand:
     """What the harness asks of one mobile manipulator for one control period.
@@ -84,6 +88,7 @@ class RobotCommand:
         return RobotCommand(0.0, 0.0, np.asarray(joints, dtype=float).copy())
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotState:
     """What a backend measured of one mobile manipulator.
@@ -105,6 +110,7 @@ class RobotState:
     omega: float = 0.0
 
 
+@quick_init
 @dataclass(frozen=True)
 class StepResult:
     """One backend reading after ``reset`` or ``step``.

@@ -16,9 +16,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from methods.quick_init import quick_init
 from methods.robot_state import Pose2D, RobotCommand, StepResult
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotObservation:
     """What one robot knows of itself at the start of a period (the controllers' only input).
@@ -36,6 +38,7 @@ class RobotObservation:
     joints: np.ndarray
 
 
+@quick_init
 @dataclass(frozen=True)
 class Observation:
     """What both robots know at time ``time_s`` [s]; sensing conditions act on this, not on the truth.
@@ -70,6 +73,7 @@ class ControllerEvent:
     message: str
 
 
+@quick_init
 @dataclass(frozen=True)
 class ControllerStep:
     """What a controller decided for the period just commanded, for the step record.

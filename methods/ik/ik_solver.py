@@ -8,6 +8,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from methods.ik.arm_model import ArmModel
+from methods.quick_init import quick_init
 
 __all__ = ["IKResult", "IKSolver", "IKStatus"]
 
@@ -27,6 +28,7 @@ class IKStatus:
     NUMERICAL_FAILURE = "numerical_failure"
 
 
+@quick_init
 @dataclass(frozen=True)
 class IKResult:
     """Joint solution of one leader or follower IK problem, with its residuals.

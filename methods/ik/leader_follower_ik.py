@@ -8,11 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from methods.ik.ik_solver import IKResult, IKSolver
+from methods.quick_init import quick_init
 from methods.robot_state import Pose2D
 
 __all__ = ["LeaderFollowerIK", "LeaderFollowerResult", "LeaderLink"]
 
 
+@quick_init
 @dataclass(frozen=True)
 class LeaderFollowerResult:
     """Both arms' solutions of one step.

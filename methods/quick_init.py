@@ -1,0 +1,69 @@
+"""A faster ``__init__`` for the frozen dataclasses the trial loop builds every period.
+
+A frozen dataclass's generated ``__init__`` stores each field through ``object.__setattr__`` (it
+must get past the class's own ``__setattr__``, which refuses), about 70 ns a field on the
+project's machine; the trial loop builds some twenty such records a period. `quick_init`
+replaces that ``__init__`` with one that writes the instance's ``__dict__`` directly: the same
+parameters, defaults and default factories, the same attributes, and the class stays frozen
+(assignment after construction still raises ``FrozenInstanceError``). Only for plain frozen
+dataclasses: no ``__post_init__``, no ``InitVar``, no ``slots``, no ``init=False`` or ``kw_only`` fields.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import TypeVar
+
+__all__ = ["quick_init"]
+
+T = TypeVar("T")
+
+#: Stands for "not given" in a parameter whose field has a default factory.
+_NOT_GIVEN = object()
+
+
+def quick_init(cls: type[T]) -> type[T]:
+    """Give the frozen dataclass ``cls`` an ``__init__`` that fills ``__dict__`` directly; return ``cls``.
+
+    Raises:
+        TypeError: ``cls`` is not a frozen dataclass with a dict, or has what this ``__init__``
+            does not do (``__post_init__``, ``InitVar``, ``init=False`` or ``kw_only`` fields).
+    """
+    params = getattr(cls, "__dataclass_params__", None)
+    if params is None or not params.frozen or "__slots__" in cls.__dict__:
+        raise TypeError(f"quick_init needs a frozen dataclass without slots, got {cls.__name__}")
+    if hasattr(cls, "__post_init__"):
+        raise TypeError(f"quick_init does not run __post_init__ ({cls.__name__} has one)")
+    fields = dataclasses.fields(cls)
+    if any(f.name == "self" for f in fields):
+        raise TypeError(f"quick_init needs no field named self ({cls.__name__} has one)")
+    if len(fields) != len(cls.__dataclass_fields__) or not all(f.init and not f.kw_only for f in fields):
+        raise TypeError(
+            f"quick_init needs every field of {cls.__name__} positional in __init__ (no InitVar, init=False, kw_only)"
+        )
+    # the helper names start with two underscores: a field's cannot (the class body mangles it)
+    names: dict[str, object] = {"__quick_not_given": _NOT_GIVEN}
+    args, body = [], ["    __quick_dict = self.__dict__"]
+    for f in fields:
+        if f.default_factory is not dataclasses.MISSING:
+            names[f"__quick_factory_{f.name}"] = f.default_factory
+            args.append(f"{f.name}=__quick_not_given")
+            body.append(
+                f"    __quick_dict[{f.name!r}] = "
+                f"__quick_factory_{f.name}() if {f.name} is __quick_not_given else {f.name}"
+            )
+            continue
+        if f.default is not dataclasses.MISSING:
+            names[f"__quick_default_{f.name}"] = f.default
+            args.append(f"{f.name}=__quick_default_{f.name}")
+        else:
+            args.append(f.name)
+        body.append(f"    __quick_dict[{f.name!r}] = {f.name}")
+    source = f"def __init__(self, {', '.join(args)}):\n" + "\n".join(body) + "\n"
+    exec(source, names)  # noqa: S102 - the source is built above from the field names only
+    init = names["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+    init.__module__ = cls.__module__
+    init.__doc__ = cls.__init__.__doc__
+    cls.__init__ = init
+    return cls
