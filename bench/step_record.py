@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -53,14 +54,16 @@ class RobotStepRecord:
     @property
     def tracking_error_m(self) -> float:
         """Distance between measured and desired end-effector positions [m]."""
-        return float(np.linalg.norm(self.ee - self.ee_desired))
+        gap = self.ee - self.ee_desired
+        return math.sqrt(float(gap.dot(gap)))  # np.linalg.norm's arithmetic on a vector, without its dispatch
 
     @property
     def reference_error_m(self) -> float:
         """Distance between the measured end effector and r(t) [m]; NaN without a reference."""
         if self.ee_reference is None:
             return float("nan")
-        return float(np.linalg.norm(self.ee - self.ee_reference))
+        gap = self.ee - self.ee_reference
+        return math.sqrt(float(gap.dot(gap)))
 
 
 @quick_init

@@ -54,8 +54,9 @@ class Observation:
     @staticmethod
     def of(reading: StepResult) -> Observation:
         """The observation a backend's reading gives, as measured (no noise, no delay)."""
-        robots = tuple(RobotObservation(r.pose, r.v, r.omega, r.joints) for r in reading.robots)
-        return Observation(reading.time_s, (robots[0], robots[1]))
+        r1, r2 = reading.robots
+        o1 = RobotObservation(r1.pose, r1.v, r1.omega, r1.joints)
+        return Observation(reading.time_s, (o1, RobotObservation(r2.pose, r2.v, r2.omega, r2.joints)))
 
 
 @dataclass(frozen=True)
