@@ -26,6 +26,7 @@ __all__ = ["PATHS", "PATH_VARIABLE", "ProxsuiteSQP", "kernel_problem", "sqp_path
 
 #: The leader's problem has no leader end effector; the kernel ignores this argument then.
 _NO_LEADER = np.zeros(3)
+_FLOAT64 = np.dtype(np.float64)
 #: The kernel's source, beside this file in a source checkout (not in an installed wheel).
 _KERNEL_SOURCE = Path(__file__).with_name("sqp_kernel.cpp")
 #: The environment variable that chooses the SQP loop's path, and its values.
@@ -272,7 +273,8 @@ class ProxsuiteSQP(IKSolverBase):
         q_prev, dt and the limits it was given at construction, clips the start and the answer
         (max/min on finite floats pick np.maximum/np.minimum's operand); the judging stays here on
         floats (the dot products NumPy's, whose BLAS rounds differently from a float sum). A problem
-        whose bounds are empty, or an iterate that is not finite, is judged by `IKProblem` itself.
+        whose bounds are empty, or an iterate that is not finite, is judged by `IKProblem` itself;
+        an input that is not finite (the loop checks) goes to `IKProblem.build`, which names it.
         """
         if not self._announced:
             # said at the first solve, not at construction: a later bad-input error stays the only line
@@ -282,6 +284,10 @@ class ProxsuiteSQP(IKSolverBase):
         q, iterations, code = self._kernel.solve_step(
             target, prev, dt_s, follower, leader if follower else _NO_LEADER, length_m
         )
+        if code == 3:  # an input not finite: IKProblem.build names it
+            if follower:
+                return super().solve_follower(target, leader, length_m, prev, dt_s)
+            return super().solve_leader(target, prev, dt_s)
         if code:  # empty bounds, or an iterate that is not finite: IKProblem judges it
             problem = IKProblem.build(self.arm, target, prev, dt_s, leader, length_m if follower else None)
             if code == 1:
@@ -326,9 +332,12 @@ class ProxsuiteSQP(IKSolverBase):
 
 
 def _vector(value: object, size: int) -> np.ndarray | None:
-    """``value`` as a float array of shape (size,) with finite entries, or None (`IKProblem.build` then raises)."""
+    """``value`` as a float array of shape (size,), or None (`IKProblem.build` then raises).
+
+    A float64 array of that shape is passed as it is (the loop's ``solve_step`` checks that its
+    entries are finite, code 3); anything else is converted as `IKProblem.build` converts it.
+    """
+    if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (size,):
+        return value
     arr = np.asarray(value, dtype=float)
-    if arr.shape != (size,):
-        return None
-    total = sum(arr.tolist())
-    return arr if total - total == 0.0 else None  # NaN or inf (or an overflowing sum): the checks decide
+    return arr if arr.shape == (size,) else None

@@ -148,12 +148,17 @@ class SqpKernel {
   // min(upper, q_prev + v dt), the start q_prev clipped into it, the iterations, and the answer
   // clipped into the box; the arithmetic of IKProblem.build / start / result operand for operand.
   // Returns (q [rad], iterations, code): code 0 solved and clipped; 1 the box is empty (q is
-  // q_prev, nothing solved); 2 the iterate is not finite (q unclipped). Codes 1 and 2 are for
-  // IKProblem to judge.
+  // q_prev, nothing solved); 2 the iterate is not finite (q unclipped); 3 an input is not finite,
+  // or dt_s (follower: length) not > 0 (q is q_prev, nothing solved). Codes 1 and 2 are for
+  // IKProblem to judge, 3 for IKProblem.build to name the input.
   std::tuple<Vec4, int, int> solve_step(const Vec3& target, const Vec4& q_prev, double dt_s, bool follower,
                                         const Vec3& leader, double length) {
     if (!has_limits_) {
       throw std::logic_error("solve_step needs set_limits first");
+    }
+    if (!target.allFinite() || !q_prev.allFinite() || !(dt_s > 0.0 && std::isfinite(dt_s)) ||
+        (follower && (!leader.allFinite() || !(length > 0.0 && std::isfinite(length))))) {
+      return {q_prev, 0, 3};
     }
     Vec4 lo, hi, q;
     bool empty = false;
@@ -449,5 +454,6 @@ PYBIND11_MODULE(_sqp_kernel, m) {
       .def("solve_step", &SqpKernel::solve_step, py::arg("target"), py::arg("q_prev"), py::arg("dt_s"),
            py::arg("follower"), py::arg("leader"), py::arg("length"),
            "A whole solve from q_prev: bounds, clipped start, iterations, clipped answer; returns "
-           "(q [rad], iterations, code): 0 done, 1 empty bounds (q = q_prev), 2 iterate not finite.");
+           "(q [rad], iterations, code): 0 done, 1 empty bounds (q = q_prev), 2 iterate not finite, "
+           "3 an input not finite or dt (length) not > 0.");
 }

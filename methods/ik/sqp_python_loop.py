@@ -104,8 +104,14 @@ class SqpPythonLoop:
 
         Returns:
             (q [rad], iterations, code): code 0 solved and clipped; 1 the box is empty (q is
-            ``q_prev``, nothing solved); 2 the iterate is not finite (q unclipped).
+            ``q_prev``, nothing solved); 2 the iterate is not finite (q unclipped); 3 an input is
+            not finite, or ``dt_s`` (follower: ``length``) not > 0 (q is ``q_prev``, nothing solved).
         """
+        if not (
+            np.isfinite(target).all() and np.isfinite(q_prev).all() and 0.0 < dt_s < math.inf
+            and (not follower or (np.isfinite(leader).all() and 0.0 < length < math.inf))
+        ):
+            return q_prev, 0, 3
         lower, upper, velocity = self._limits
         reach = (velocity * dt_s).tolist()
         lo, hi, start = [], [], []

@@ -45,5 +45,9 @@ def test_empty_bounds_and_bad_inputs_take_the_shared_path(solver):
         solver.solve_leader(np.zeros(3), np.zeros(3), 0.08)
     with pytest.raises(ConfigError, match="dt_s"):
         solver.solve_leader(np.zeros(3), np.zeros(4), 0.0)
+    with pytest.raises(IKError, match="leader_ee_base must be finite"):
+        solver.solve_follower(np.zeros(3), np.array([0.0, math.inf, 0.0]), 0.65, np.zeros(4), 0.08)
+    with pytest.raises(IKError, match="q_prev must be finite"):
+        solver.solve_follower(np.zeros(3), np.ones(3), 0.65, np.array([0.0, 0.0, math.nan, 0.0]), 0.08)
     with pytest.raises(ConfigError, match="load_length_m"):
         solver.solve_follower(np.zeros(3), np.ones(3), -1.0, np.zeros(4), 0.08)

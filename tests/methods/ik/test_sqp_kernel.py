@@ -158,3 +158,13 @@ def test_solve_step_is_the_box_the_clipped_start_solve_and_the_clipped_answer():
         q_out = a.upper + 0.5  # beyond the limits by more than a step: the box is empty, nothing solved
         q, iterations, code = loop.solve_step(np.array([0.2, 0.0, 0.2]), q_out, 0.08, False, none, 0.0)
         assert code == 1 and iterations == 0 and np.array_equal(q, q_out)
+        bad = [  # not finite, or a period / length not > 0: nothing solved, q_prev back, code 3
+            (np.array([np.nan, 0.0, 0.2]), np.zeros(4), 0.08, False, none, 0.0),
+            (np.zeros(3), np.array([0.0, np.inf, 0.0, 0.0]), 0.08, False, none, 0.0),
+            (np.zeros(3), np.zeros(4), 0.0, False, none, 0.0),
+            (np.zeros(3), np.zeros(4), 0.08, True, np.array([0.0, np.nan, 0.0]), 0.65),
+            (np.zeros(3), np.zeros(4), 0.08, True, none, -1.0),
+        ]
+        for args in bad:
+            q, iterations, code = loop.solve_step(*args)
+            assert code == 3 and iterations == 0 and np.array_equal(q, args[1])
