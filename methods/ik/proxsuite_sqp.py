@@ -219,6 +219,7 @@ class ProxsuiteSQP(IKSolverBase):
             qp_mu_eq=check_positive("qp_mu_eq", qp_mu_eq),
         )
         self._announced = False
+        self._tolerance_values = (self.tolerances.pitch_rad, self.tolerances.load_length_m, self.tolerances.target_m)
         chain = arm.revolute_chain()  # both paths take revolute joints only (the pitch is q1 + q2 + q3)
         self.path, self._path_reason = sqp_path()
         if self.path == "python":
@@ -296,17 +297,18 @@ class ProxsuiteSQP(IKSolverBase):
         solve_time_s = time.perf_counter() - start
         pos = self.arm.fk(q)
         diff = pos - target
-        target_res = math.sqrt(float(diff.dot(diff)))  # ndarray.dot: the same BLAS sum as ``@``, sooner
+        # ndarray.dot: the same BLAS sum as ``@``, sooner; its np.float64 is a float to math.sqrt
+        target_res = math.sqrt(diff.dot(diff))
         _, q1, q2, q3 = q.tolist()
         pitch_res = abs(q1 + q2 + q3)
         load_res = math.nan
-        tol = self.tolerances
         if follower:
             to_leader = leader - pos
-            load_res = abs(math.sqrt(float(to_leader.dot(to_leader))) - length_m)
-        if pitch_res > tol.pitch_rad or load_res > tol.load_length_m:
+            load_res = abs(math.sqrt(to_leader.dot(to_leader)) - length_m)
+        pitch_tol, load_tol, target_tol = self._tolerance_values
+        if pitch_res > pitch_tol or load_res > load_tol:
             status = IKStatus.EQUALITY_INFEASIBLE
-        elif not follower and target_res > tol.target_m:
+        elif not follower and target_res > target_tol:
             status = IKStatus.TARGET_OUT_OF_REACH
         else:
             status = IKStatus.SOLVED
