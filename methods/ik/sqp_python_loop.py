@@ -87,6 +87,7 @@ class SqpPythonLoop:
             np.asarray(upper, dtype=float).tolist(),
             np.asarray(velocity_limit, dtype=float),
         )
+        self._reach_dt_s, self._reach = math.nan, [math.nan] * 4
 
     def solve_step(
         self,
@@ -107,26 +108,30 @@ class SqpPythonLoop:
             ``q_prev``, nothing solved); 2 the iterate is not finite (q unclipped); 3 an input is
             not finite, or ``dt_s`` (follower: ``length``) not > 0 (q is ``q_prev``, nothing solved).
         """
+        prev = q_prev.tolist()
+        inputs = target.tolist() + prev + (leader.tolist() if follower else [])
         if not (
-            np.isfinite(target).all() and np.isfinite(q_prev).all() and 0.0 < dt_s < math.inf
-            and (not follower or (np.isfinite(leader).all() and 0.0 < length < math.inf))
+            _finite(inputs) and 0.0 < dt_s < math.inf
+            and (not follower or 0.0 < length < math.inf)
         ):
             return q_prev, 0, 3
         lower, upper, velocity = self._limits
-        reach = (velocity * dt_s).tolist()
+        if dt_s != self._reach_dt_s:  # one period in a trial: its rate box's half-widths once
+            self._reach_dt_s, self._reach = dt_s, (velocity * dt_s).tolist()
         lo, hi, start = [], [], []
-        for p, r, a, b in zip(q_prev.tolist(), reach, lower, upper, strict=True):
+        for p, r, a, b in zip(prev, self._reach, lower, upper, strict=True):
             low, high = p - r, p + r
             low, high = (low if low > a else a), (high if high < b else b)
+            if low > high:
+                return q_prev, 0, 1
             lo.append(low)
             hi.append(high)
             start.append(_clip(p, low, high))
-        if any(low > high for low, high in zip(lo, hi, strict=True)):
-            return q_prev, 0, 1
         q, iterations = self.solve(target, np.array(start), np.array(lo), np.array(hi), follower, leader, length)
-        if not np.isfinite(q).all():
+        qs = q.tolist()
+        if not _finite(qs):
             return q, iterations, 2
-        return np.array([_clip(x, low, high) for x, low, high in zip(q.tolist(), lo, hi, strict=True)]), iterations, 0
+        return np.array([_clip(x, low, high) for x, low, high in zip(qs, lo, hi, strict=True)]), iterations, 0
 
     def solve(
         self,
@@ -330,3 +335,9 @@ def _clip(x: float, lo: float, hi: float) -> float:
     """min(max(x, lo), hi): np.minimum(np.maximum(x, lo), hi)'s operand on finite floats."""
     x = lo if lo > x else x
     return hi if hi < x else x
+
+
+def _finite(values: list[float]) -> bool:
+    """Whether every value is finite: one sum (NaN and inf propagate), entry by entry only if it overflows."""
+    total = sum(values)
+    return total - total == 0.0 or (not math.isnan(total) and all(math.isfinite(x) for x in values))
