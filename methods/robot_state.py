@@ -11,6 +11,7 @@ from methods.quick_init import quick_init
 
 #: Number of arm joints of the OpenMANIPULATOR-X (the gripper is not commanded by the harness).
 ARM_DOF = 4
+_FLOAT64 = np.dtype(np.float64)
 
 
 @quick_init
@@ -36,8 +37,9 @@ class Pose2D:
     def to_world(self, p_base: np.ndarray) -> np.ndarray:
         """Map a point from the base frame to the world frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
-        p = np.asarray(p_base, dtype=float)
-        if p.shape == (3,):  # one point: the same arithmetic on floats, without NumPy's per-call cost
+        # one float point: the same arithmetic on floats, without NumPy's per-call cost
+        p = p_base if type(p_base) is np.ndarray and p_base.dtype is _FLOAT64 else np.asarray(p_base, dtype=float)
+        if p.shape == (3,):
             px, py, pz = p.tolist()
             return np.array([self.x + c * px - s * py, self.y + s * px + c * py, pz])
         out = p.copy()
@@ -48,7 +50,7 @@ class Pose2D:
     def to_base(self, p_world: np.ndarray) -> np.ndarray:
         """Map a point from the world frame to the base frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
-        p = np.asarray(p_world, dtype=float)
+        p = p_world if type(p_world) is np.ndarray and p_world.dtype is _FLOAT64 else np.asarray(p_world, dtype=float)
         if p.shape == (3,):
             px, py, pz = p.tolist()
             dx, dy = px - self.x, py - self.y
