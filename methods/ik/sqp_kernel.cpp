@@ -151,8 +151,11 @@ class SqpKernel {
   // q_prev, nothing solved); 2 the iterate is not finite (q unclipped); 3 an input is not finite,
   // or dt_s (follower: length) not > 0 (q is q_prev, nothing solved). Codes 1 and 2 are for
   // IKProblem to judge, 3 for IKProblem.build to name the input.
-  std::tuple<Vec4, int, int> solve_step(const Vec3& target, const Vec4& q_prev, double dt_s, bool follower,
-                                        const Vec3& leader, double length) {
+  // (Eigen::Ref: a float64 NumPy array is read in place, where a plain Vec3 argument is copied
+  // through a temporary NumPy array, about 0.2 us each.)
+  std::tuple<Vec4, int, int> solve_step(const Eigen::Ref<const Vec3>& target, const Eigen::Ref<const Vec4>& q_prev,
+                                        double dt_s, bool follower, const Eigen::Ref<const Vec3>& leader,
+                                        double length) {
     if (!has_limits_) {
       throw std::logic_error("solve_step needs set_limits first");
     }
