@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from methods.quick_init import quick_init
 from methods.robot_state import Pose2D
 
 ROBOTS = ("robot1", "robot2")
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotStepRecord:
     """What one robot did in one control step (world frame, SI units).
@@ -51,16 +54,19 @@ class RobotStepRecord:
     @property
     def tracking_error_m(self) -> float:
         """Distance between measured and desired end-effector positions [m]."""
-        return float(np.linalg.norm(self.ee - self.ee_desired))
+        gap = self.ee - self.ee_desired
+        return math.sqrt(float(gap.dot(gap)))  # np.linalg.norm's arithmetic on a vector, without its dispatch
 
     @property
     def reference_error_m(self) -> float:
         """Distance between the measured end effector and r(t) [m]; NaN without a reference."""
         if self.ee_reference is None:
             return float("nan")
-        return float(np.linalg.norm(self.ee - self.ee_reference))
+        gap = self.ee - self.ee_reference
+        return math.sqrt(float(gap.dot(gap)))
 
 
+@quick_init
 @dataclass(frozen=True)
 class StepRecord:
     """Both robots' records of one control step plus the rod and solver figures.

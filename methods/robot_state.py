@@ -7,10 +7,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from methods.quick_init import quick_init
+
 #: Number of arm joints of the OpenMANIPULATOR-X (the gripper is not commanded by the harness).
 ARM_DOF = 4
+_FLOAT64 = np.dtype(np.float64)
 
 
+@quick_init
 @dataclass(frozen=True)
 class Pose2D:
     """Pose of a mobile base (its ``base_footprint`` frame) in the world plane.
@@ -33,8 +37,9 @@ class Pose2D:
     def to_world(self, p_base: np.ndarray) -> np.ndarray:
         """Map a point from the base frame to the world frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
-        p = np.asarray(p_base, dtype=float)
-        if p.shape == (3,):  # one point: the same arithmetic on floats, without NumPy's per-call cost
+        # one float point: the same arithmetic on floats, without NumPy's per-call cost
+        p = p_base if type(p_base) is np.ndarray and p_base.dtype is _FLOAT64 else np.asarray(p_base, dtype=float)
+        if p.shape == (3,):
             px, py, pz = p.tolist()
             return np.array([self.x + c * px - s * py, self.y + s * px + c * py, pz])
         out = p.copy()
@@ -45,7 +50,7 @@ class Pose2D:
     def to_base(self, p_world: np.ndarray) -> np.ndarray:
         """Map a point from the world frame to the base frame (z passes through) in [m]."""
         c, s = math.cos(self.theta), math.sin(self.theta)
-        p = np.asarray(p_world, dtype=float)
+        p = p_world if type(p_world) is np.ndarray and p_world.dtype is _FLOAT64 else np.asarray(p_world, dtype=float)
         if p.shape == (3,):
             px, py, pz = p.tolist()
             dx, dy = px - self.x, py - self.y
@@ -63,6 +68,7 @@ def wrap_angle(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotCommand:
     """What the harness asks of one mobile manipulator for one control period.
@@ -84,6 +90,7 @@ class RobotCommand:
         return RobotCommand(0.0, 0.0, np.asarray(joints, dtype=float).copy())
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotState:
     """What a backend measured of one mobile manipulator.
@@ -105,6 +112,7 @@ class RobotState:
     omega: float = 0.0
 
 
+@quick_init
 @dataclass(frozen=True)
 class StepResult:
     """One backend reading after ``reset`` or ``step``.

@@ -16,9 +16,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from methods.quick_init import quick_init
 from methods.robot_state import Pose2D, RobotCommand, StepResult
 
 
+@quick_init
 @dataclass(frozen=True)
 class RobotObservation:
     """What one robot knows of itself at the start of a period (the controllers' only input).
@@ -36,6 +38,7 @@ class RobotObservation:
     joints: np.ndarray
 
 
+@quick_init
 @dataclass(frozen=True)
 class Observation:
     """What both robots know at time ``time_s`` [s]; sensing conditions act on this, not on the truth.
@@ -51,8 +54,9 @@ class Observation:
     @staticmethod
     def of(reading: StepResult) -> Observation:
         """The observation a backend's reading gives, as measured (no noise, no delay)."""
-        robots = tuple(RobotObservation(r.pose, r.v, r.omega, r.joints) for r in reading.robots)
-        return Observation(reading.time_s, (robots[0], robots[1]))
+        r1, r2 = reading.robots
+        o1 = RobotObservation(r1.pose, r1.v, r1.omega, r1.joints)
+        return Observation(reading.time_s, (o1, RobotObservation(r2.pose, r2.v, r2.omega, r2.joints)))
 
 
 @dataclass(frozen=True)
@@ -70,6 +74,7 @@ class ControllerEvent:
     message: str
 
 
+@quick_init
 @dataclass(frozen=True)
 class ControllerStep:
     """What a controller decided for the period just commanded, for the step record.
