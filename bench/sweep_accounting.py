@@ -153,7 +153,8 @@ def record_interrupted_run(run_dir: Path, sweep_dir: Path, reason: str, *, gathe
 
     ``gather=False`` (a sweep's worker): write the row file only, the tables are gathered later.
     """
-    from bench.results_table import append_trial_row, trial_row_from_run_dir
+    from bench.results_table import append_trial_row
+    from bench.run_dir_row import trial_row_from_run_dir
 
     metrics = {"reached_goal": False, "failure": reason, "steps": 0, "duration_s": 0.0}
     tmp = run_dir / "metrics.json.tmp"

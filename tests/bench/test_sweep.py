@@ -187,7 +187,8 @@ def test_every_started_trial_has_a_row_after_ctrl_c_of_a_joblib_sweep(tmp_path):
         [sys.executable, "-m", "bench", "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "seed=range(6)",
          "sim=kinematic", "method=mpc", "log_mcap=false", "progress=false", f"hydra.sweep.dir={sweep}"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=tmp_path, start_new_session=True,
-    )  # SLQ MPC: trials of seconds, so the Ctrl-C lands inside some of them
+        env={**os.environ, "LF_SLQ_KERNEL": "python"},
+    )  # SLQ MPC's Python loop: trials of seconds, so the Ctrl-C lands inside some of them
     deadline = time.monotonic() + 180
     while time.monotonic() < deadline and len(list(sweep.glob("[0-9]*_*"))) < 2:
         time.sleep(0.2)

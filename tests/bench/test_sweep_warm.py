@@ -54,7 +54,8 @@ def _start_mpc_sweep(tmp_path, settle_s=1.0):
         [sys.executable, "-m", "bench", "-m", *WARM, "seed=range(6)", "sim=kinematic", "method=mpc",
          "log_mcap=false", "progress=false", f"hydra.sweep.dir={sweep}"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=tmp_path, start_new_session=True,
-    )  # SLQ MPC: trials of seconds, so the stop lands inside some of them
+        env={**os.environ, "LF_SLQ_KERNEL": "python"},
+    )  # SLQ MPC's Python loop: trials of seconds (the compiled kernel's take 0.5 s), so the stop lands inside some
     deadline = time.monotonic() + 180
     while time.monotonic() < deadline and len(list(sweep.glob("[0-9]*_*"))) < 2:
         time.sleep(0.2)
