@@ -35,7 +35,7 @@ from methods.conditions import (
     rod_spring_stiffness_npm,
 )
 from methods.errors import ConfigError
-from methods.robot_state import RobotCommand, RobotState, StepResult
+from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 
 
 def conditions_from_config(cfg: Mapping[str, Any]) -> ConditionSettings:
@@ -83,6 +83,7 @@ class ConditionedBackend:
         self.dt_s = backend.dt_s
         self.levels = levels
         self._context = context
+        self._load_length_m = context.load_length_m
         self._sensors = [
             PoseSensor(levels, context.dt_s, condition_stream(context.seed, "pose_noise", a)) for a in range(2)
         ]
@@ -127,28 +128,15 @@ class ConditionedBackend:
         self.close()
 
     def _sense(self, reading: StepResult, first: bool = False) -> StepResult:
-        robots = []
-        believed = []
-        for a, state in enumerate(reading.robots):
-            sensor = self._sensors[a]
-            true = state.pose_true
-            pose = sensor.reset(reading.time_s, state.pose) if first else sensor.measure(reading.time_s, state.pose)
-            robots.append(RobotState(pose, true, state.joints, state.ee_position, state.v, state.omega))
-            miss = math.hypot(pose.x - true.x, pose.y - true.y)
-            if miss > self._pose_err_max:
-                self._pose_err_max = miss
-            # where the robot believes its end effector is: the true one carried by the sensing error
-            # (sensed pose * true pose^-1); the arm's own reach in its base frame is what it is.
-            # Pose2D.to_base then to_world, in scalars (the same operations in the same order)
-            ee = state.ee_position
-            c, s = math.cos(true.theta), math.sin(true.theta)
-            dx, dy = float(ee[0]) - true.x, float(ee[1]) - true.y
-            bx, by = c * dx + s * dy, -s * dx + c * dy
-            c, s = math.cos(pose.theta), math.sin(pose.theta)
-            believed.append((pose.x + c * bx - s * by, pose.y + s * bx + c * by, float(ee[2])))
-        (x0, y0, z0), (x1, y1, z1) = believed
+        (state0, state1), time_s = reading.robots, reading.time_s
+        if first:
+            pose0, pose1 = self._sensors[0].reset(time_s, state0.pose), self._sensors[1].reset(time_s, state1.pose)
+        else:
+            pose0, pose1 = self._sensors[0].measure(time_s, state0.pose), self._sensors[1].measure(time_s, state1.pose)
+        x0, y0, z0 = self._believed_ee(state0, pose0)
+        x1, y1, z1 = self._believed_ee(state1, pose1)
         gap = np.array((x0 - x1, y0 - y1, z0 - z1))
-        belief_error = math.sqrt(gap.dot(gap)) - self._context.load_length_m  # np.linalg.norm's own sum
+        belief_error = math.sqrt(gap.dot(gap)) - self._load_length_m  # np.linalg.norm's own sum
         if not first:
             if abs(belief_error) > self._belief_max:
                 self._belief_max = abs(belief_error)
@@ -156,7 +144,31 @@ class ConditionedBackend:
             self._n += 1
         signals = dict(reading.signals)
         signals["believed_load_length_error_m"] = belief_error
-        return StepResult(reading.time_s, (robots[0], robots[1]), signals, reading.failure)
+        robots = (
+            RobotState(pose0, state0.pose_true, state0.joints, state0.ee_position, state0.v, state0.omega),
+            RobotState(pose1, state1.pose_true, state1.joints, state1.ee_position, state1.v, state1.omega),
+        )
+        return StepResult(time_s, robots, signals, reading.failure)
+
+    def _believed_ee(self, state: RobotState, pose: Pose2D) -> tuple[float, float, float]:
+        """Where the robot believes its end effector is [m]; records the sensing error of its base.
+
+        The true end effector carried by the sensing error (sensed pose * true pose^-1): the arm's
+        own reach in its base frame is what it is. `Pose2D.to_base` then `to_world`, in scalars
+        (the same operations in the same order).
+        """
+        true = state.pose_true
+        tx, ty = true.x, true.y
+        px, py = pose.x, pose.y
+        miss = math.hypot(px - tx, py - ty)
+        if miss > self._pose_err_max:
+            self._pose_err_max = miss
+        ex, ey, ez = state.ee_position.tolist()
+        c, s = math.cos(true.theta), math.sin(true.theta)
+        dx, dy = ex - tx, ey - ty
+        bx, by = c * dx + s * dy, -s * dx + c * dy
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        return px + c * bx - s * by, py + s * bx + c * by, ez
 
 
 def make_conditioned_backend(

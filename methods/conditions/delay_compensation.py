@@ -56,29 +56,32 @@ class DelayCompensation:
         """``reading`` carried through the pending commands (unchanged without latency)."""
         if not self.steps:
             return reading
-        robots = []
+        robot0, robot1 = reading.robots
+        robots = (self._carried(0, robot0), self._carried(1, robot1))
+        return StepResult(reading.time_s + self.steps * self.dt_s, robots, reading.signals, reading.failure)
+
+    def _carried(self, a: int, state: RobotState) -> RobotState:
+        """Robot ``a``'s state carried through its pending commands."""
+        dt, accel = self.dt_s, self.drive_accel
         low, high = self._joint_step_low, self._joint_step_high
-        for a, state in enumerate(reading.robots):
-            x, y, theta = state.pose.x, state.pose.y, state.pose.theta
-            vel = (state.v, state.omega)
-            q = np.asarray(state.joints, dtype=float).tolist()
-            for commands in self._line:
-                command = commands[a]
-                cmd = (command.v, command.omega)
-                if self.drive_accel is None:
-                    v_mean, w_mean = cmd
-                else:  # the mean of the ramp over the period, as DriveModel.predict takes it
-                    v_mean = mean_rate_limited(vel[0], cmd[0], self.drive_accel[0], self.dt_s)
-                    w_mean = mean_rate_limited(vel[1], cmd[1], self.drive_accel[1], self.dt_s)
-                x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, self.dt_s)
-                vel = _velocity_after(vel, cmd, self.dt_s, self.drive_accel)
-                # each joint toward its target within its rate limit (np.minimum/np.maximum, in scalars)
-                target = np.asarray(command.joints, dtype=float).tolist()
-                q = [qi + min(max(ti - qi, lo), hi) for qi, ti, lo, hi in zip(q, target, low, high, strict=True)]
-            pose = Pose2D(x, y, wrap_angle(theta))
-            robots.append(RobotState(pose, state.pose_true, np.array(q), state.ee_position, *vel))
-        ahead_s = reading.time_s + self.steps * self.dt_s
-        return StepResult(ahead_s, (robots[0], robots[1]), reading.signals, reading.failure)
+        pose = state.pose
+        x, y, theta = pose.x, pose.y, pose.theta
+        vel = (state.v, state.omega)
+        q = state.joints.tolist()
+        for commands in self._line:
+            command = commands[a]
+            cmd = (command.v, command.omega)
+            if accel is None:
+                v_mean, w_mean = cmd
+            else:  # the mean of the ramp over the period, as DriveModel.predict takes it
+                v_mean = mean_rate_limited(vel[0], cmd[0], accel[0], dt)
+                w_mean = mean_rate_limited(vel[1], cmd[1], accel[1], dt)
+            x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, dt)
+            vel = _velocity_after(vel, cmd, dt, accel)
+            # each joint toward its target within its rate limit (np.minimum/np.maximum, in scalars)
+            target = command.joints.tolist()
+            q = [qi + min(max(ti - qi, lo), hi) for qi, ti, lo, hi in zip(q, target, low, high, strict=True)]
+        return RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, np.array(q), state.ee_position, *vel)
 
 
 def _velocity_after(

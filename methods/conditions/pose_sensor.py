@@ -85,31 +85,42 @@ class PoseSensor:
     def _take_sample(self, time_s: float, pose: Pose2D) -> None:
         elapsed = time_s - self._last_sample_s
         bx, by, bt = self._bias
+        normals, i = self._normals, self._next_normal
         if self._has_bias and elapsed > 0.0:
             if elapsed != self._decay[0]:  # the same interval as the last sample's: the same factors
                 a = math.exp(-elapsed / self.levels.bias_time_constant_s)
                 self._decay = (elapsed, a, math.sqrt(1.0 - a * a))
             _, a, gain = self._decay
-            n0, n1, n2 = self._draw()
+            if i + 3 > len(normals):
+                normals, i = self._refill()
+            n0, n1, n2 = normals[i], normals[i + 1], normals[i + 2]
+            i += 3
             sp, sh = self._bias_sigma[0], self._bias_sigma[2]
             bx, by, bt = a * bx + gain * sp * n0, a * by + gain * sp * n1, a * bt + gain * sh * n2
             self._bias = (bx, by, bt)
-        ex, ey, et = bx, by, bt
         if self._has_noise:
-            n0, n1, n2 = self._draw()
+            if i + 3 > len(normals):
+                normals, i = self._refill()
             sx, sy, st = self._sigma
-            ex, ey, et = ex + sx * n0, ey + sy * n1, et + st * n2
-        self._sample = Pose2D(pose.x + ex, pose.y + ey, wrap_angle(pose.theta + et))
+            bx, by, bt = bx + sx * normals[i], by + sy * normals[i + 1], bt + st * normals[i + 2]
+            i += 3
+        self._next_normal = i
+        self._sample = Pose2D(pose.x + bx, pose.y + by, wrap_angle(pose.theta + bt))
         self._pose_at_sample = pose
         self._last_sample_s = time_s
         self._next_sample_s = max(self._next_sample_s + self.levels.pose_interval_s, time_s)
         self.samples += 1
 
+    def _refill(self) -> tuple[list[float], int]:
+        """A new block of standard normals from the stream (`_draw`'s, inlined in `_take_sample`)."""
+        self._normals = self.rng.standard_normal(_BLOCK).tolist()
+        return self._normals, 0
+
     def _draw(self) -> list[float]:
         """Three standard normals, drawn from the stream in blocks (the same numbers as one by one)."""
         i = self._next_normal
         if i + 3 > len(self._normals):
-            self._normals, i = self.rng.standard_normal(_BLOCK).tolist(), 0
+            _, i = self._refill()
         self._next_normal = i + 3
         return self._normals[i : i + 3]
 
