@@ -66,22 +66,23 @@ class DelayCompensation:
         low, high = self._joint_step_low, self._joint_step_high
         pose = state.pose
         x, y, theta = pose.x, pose.y, pose.theta
-        vel = (state.v, state.omega)
+        v, w = state.v, state.omega
         q = state.joints.tolist()
         for commands in self._line:
             command = commands[a]
-            cmd = (command.v, command.omega)
-            if accel is None:
-                v_mean, w_mean = cmd
+            v_cmd, w_cmd = command.v, command.omega
+            if accel is None:  # the base takes its command at once
+                x, y, theta = unicycle_arc(x, y, theta, v_cmd, w_cmd, dt)
+                v, w = v_cmd, w_cmd
             else:  # the mean of the ramp over the period, as DriveModel.predict takes it
-                v_mean = mean_rate_limited(vel[0], cmd[0], accel[0], dt)
-                w_mean = mean_rate_limited(vel[1], cmd[1], accel[1], dt)
-            x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, dt)
-            vel = _velocity_after(vel, cmd, dt, accel)
+                v_mean = mean_rate_limited(v, v_cmd, accel[0], dt)
+                w_mean = mean_rate_limited(w, w_cmd, accel[1], dt)
+                x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, dt)
+                v, w = _velocity_after((v, w), (v_cmd, w_cmd), dt, accel)
             # each joint toward its target within its rate limit (np.minimum/np.maximum, in scalars)
             target = command.joints.tolist()
             q = [qi + min(max(ti - qi, lo), hi) for qi, ti, lo, hi in zip(q, target, low, high, strict=True)]
-        return RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, np.array(q), state.ee_position, *vel)
+        return RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, np.array(q), state.ee_position, v, w)
 
 
 def _velocity_after(

@@ -37,7 +37,7 @@ import numpy as np
 
 from methods.conditions.condition_settings import ConditionLevels
 from methods.conditions.condition_streams import condition_stream
-from methods.conditions.link_channel import Delivered, LinkChannel, RadioMedium
+from methods.conditions.link_channel import LinkChannel, RadioMedium
 from methods.conditions.link_messages import FollowerStatus, LeaderMessage, leader_ee_ahead
 from methods.sync.sync_policy import SyncDecision
 
@@ -131,12 +131,17 @@ class LeaderFollowerLink:
     # -- the follower's side --------------------------------------------------------------------
     def follower_view(self, time_s: float) -> LinkView[LeaderMessage]:
         """The leader's newest message as the follower holds it when solving at ``time_s`` [s]."""
-        view = self._view(self.downlink.newest(time_s + self.levels.link_wait_s), time_s)
-        if view.message is not None:
-            self.max_age_s = max(self.max_age_s, view.age_s)
-            if view.periods > 0 and not view.stale:
-                self.predicted_steps += 1
-        return view
+        held = self.downlink.newest(time_s + self.levels.link_wait_s)
+        if held is None:
+            return LinkView(None, math.inf, self.hold_periods + 1, True)
+        age = max(0.0, time_s - held.sent_s)
+        periods = int(round(age / self.dt_s))
+        stale = periods > self.hold_periods
+        if age > self.max_age_s:
+            self.max_age_s = age
+        if periods > 0 and not stale:
+            self.predicted_steps += 1
+        return LinkView(held.payload, age, periods, stale)
 
     def follower_reports(self, time_s: float, status: FollowerStatus) -> None:
         """The follower's status after the period, sent at ``time_s`` [s] if one is due."""
@@ -184,13 +189,6 @@ class LeaderFollowerLink:
             return False
         self._next_send[side] = max(self._next_send[side] + self.levels.link_interval_s, time_s)
         return True
-
-    def _view(self, held: Delivered[Any] | None, time_s: float) -> LinkView[Any]:
-        if held is None:
-            return LinkView(None, math.inf, self.hold_periods + 1, True)
-        age = max(0.0, time_s - held.sent_s)
-        periods = int(round(age / self.dt_s))
-        return LinkView(held.payload, age, periods, periods > self.hold_periods)
 
 
 def hold_decision(decision: SyncDecision) -> SyncDecision:

@@ -88,12 +88,11 @@ class LinkChannel(Generic[Payload]):
     def send(self, sent_s: float, payload: Payload) -> bool:
         """Send ``payload`` at ``sent_s`` [s]; return whether it will arrive."""
         seq = self.sent
-        self.sent += 1
+        self.sent = seq + 1
         if self.medium.lost(sent_s):
             self.lost += 1
             return False
-        latency = self.delay_s + (self._jitter() if self.jitter_s > 0.0 else 0.0)
-        arrival = sent_s + latency
+        arrival = sent_s + (self.delay_s + self._jitter() if self.jitter_s > 0.0 else self.delay_s)
         heapq.heappush(self._in_flight, (arrival, seq, Delivered(seq, sent_s, arrival, payload)))
         return True
 
@@ -109,12 +108,13 @@ class LinkChannel(Generic[Payload]):
         """The newest message (by sequence number) that has arrived by ``now_s`` [s], or None."""
         in_flight = self._in_flight
         while in_flight and in_flight[0][0] <= now_s:
-            _, _, message = heapq.heappop(in_flight)
+            arrival, seq, message = heapq.heappop(in_flight)
             self.delivered += 1
-            latency = message.arrived_s - message.sent_s
+            latency = arrival - message.sent_s
             if latency > self.max_latency_s:
                 self.max_latency_s = latency
-            if self._newest is None or message.seq > self._newest.seq:
+            newest = self._newest
+            if newest is None or seq > newest.seq:
                 self._newest = message
         return self._newest
 

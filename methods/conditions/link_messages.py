@@ -45,13 +45,13 @@ class FollowerStatus(NamedTuple):
 
     Attributes:
         step: The period it reports on.
-        base_xy: (2,) its base position as it senses it in [m].
+        base_xy: (x, y) its base position as it senses it in [m].
         acknowledged_step: ``step`` of the newest leader message it had, or -1.
         holding: Whether it is holding because its newest leader message is too old.
     """
 
     step: int
-    base_xy: np.ndarray
+    base_xy: tuple[float, float]
     acknowledged_step: int
     holding: bool
 

@@ -104,7 +104,8 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         link, t = self.link, observation.time_s
         lead_i, follow_i = self.leader, 1 - self.leader
         ack, holding = self._follower_said
-        link.follower_reports(t, FollowerStatus(self._step, observation.robots[follow_i].pose.xy, ack, holding))
+        pose_f = observation.robots[follow_i].pose
+        link.follower_reports(t, FollowerStatus(self._step, (pose_f.x, pose_f.y), ack, holding))
         self._step += 1
         view = link.leader_view(t)
         self._leader_doubt = view.periods
@@ -112,7 +113,8 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         if view.stale:
             self.decision = hold_decision(self.decision)
         elif view.periods == 0:
-            xy = [observation.robots[lead_i].pose.xy, view.message.base_xy]
+            pose_l = observation.robots[lead_i].pose
+            xy = [(pose_l.x, pose_l.y), view.message.base_xy]
             self.decision = self.sync.update(np.array(xy if lead_i == 0 else xy[::-1]))
         # in doubt the decision is kept: the leader repeats its command
         if link.hold_exceeds_abort(hold_s):

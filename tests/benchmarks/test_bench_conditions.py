@@ -3,7 +3,7 @@
 Three trials run alternately in the same process, so load on the machine hits them alike:
 
 - ``ideal``: the trial as the paper runs it;
-- ``zero_effect``: ``lab``'s machinery with levels that change nothing (noise and bias of 1e-300, a
+- ``zero_effect``: ``lab``'s machinery with levels that change nothing (noise, bias and loss rate of 1e-300, a
   link whose every message arrives within its period, no command latency). The wrapper, the pose
   sensors with their draws, the link and the linked controller all run, and the trial is the
   ideal one to the bit (same steps, same metrics), so its ratio to ``ideal`` is the harness's own
@@ -30,7 +30,7 @@ from bench.trial import Trial
 ZERO_EFFECT = [
     "conditions=lab", "conditions.pose_noise_m=1e-300", "conditions.heading_noise_deg=1e-300",
     "conditions.pose_bias_m=1e-300", "conditions.heading_bias_deg=1e-300", "conditions.command_delay_steps=0",
-    "conditions.link_loss_rate=0", "conditions.link_jitter_s=1e-12",
+    "conditions.link_loss_rate=1e-300", "conditions.link_jitter_s=1e-12",
 ]
 KINDS = {"ideal": ["conditions=ideal"], "zero_effect": ZERO_EFFECT, "lab": ["conditions=lab"]}
 
