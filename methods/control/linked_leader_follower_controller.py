@@ -9,6 +9,7 @@ With an ideal link this reduces to `LeaderFollowerController`, which the trial t
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -83,17 +84,24 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
                 pose_f.to_base(goal_f), pose_f.to_base(got.leader_ee_world), self.load_length_m, f.joints, dt
             )
             joints_f = follow.q
-        for a, res in ((lead_i, lead), (follow_i, follow)):
-            if res is not None and not res.feasible:
-                self.ik_failures += 1
-                role = "leader" if a == lead_i else "follower"
-                self.events.add(t, "warning", f"robot{a + 1} {role} IK infeasible: {res.status}")
-        times = [res.solve_time_s if res is not None else float("nan") for res in (lead, follow)]
-        self.ik_time = (times[0], times[1]) if lead_i == 0 else (times[1], times[0])
-        q = {lead_i: q_l, follow_i: joints_f}
-        self.joints_cmd = (q[0], q[1])
+        if lead is not None and not lead.feasible:
+            self._infeasible(t, lead_i, "leader", lead.status)
+        if follow is not None and not follow.feasible:
+            self._infeasible(t, follow_i, "follower", follow.status)
+        time_l = lead.solve_time_s if lead is not None else math.nan
+        time_f = follow.solve_time_s if follow is not None else math.nan
         self._commanded = True
-        return [RobotCommand(vel[a][0], vel[a][1], q[a]) for a in range(2)]
+        (v_l, w_l), (v_f, w_f) = vel[lead_i], vel[follow_i]
+        if lead_i == 0:
+            self.ik_time, self.joints_cmd = (time_l, time_f), (q_l, joints_f)
+            return [RobotCommand(v_l, w_l, q_l), RobotCommand(v_f, w_f, joints_f)]
+        self.ik_time, self.joints_cmd = (time_f, time_l), (joints_f, q_l)
+        return [RobotCommand(v_f, w_f, joints_f), RobotCommand(v_l, w_l, q_l)]
+
+    def _infeasible(self, t: float, a: int, role: str, status: str) -> None:
+        """Count and report robot ``a``'s infeasible IK step at ``t`` [s]."""
+        self.ik_failures += 1
+        self.events.add(t, "warning", f"robot{a + 1} {role} IK infeasible: {status}")
 
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The follower reports; the leader decides from what reached it, or waits (a hold)."""
