@@ -125,7 +125,7 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
             xy = [(pose_l.x, pose_l.y), view.message.base_xy]
             self.decision = self.sync.update(np.array(xy if lead_i == 0 else xy[::-1]))
         # in doubt the decision is kept: the leader repeats its command
-        if link.hold_exceeds_abort(hold_s):
+        if hold_s > 0.0 and link.hold_exceeds_abort(hold_s):
             self.failure = (
                 f"link: robot{lead_i + 1} and robot{follow_i + 1} held {hold_s:.1f} s without hearing each other "
                 f"(conditions.link_abort_s = {link.levels.link_abort_s:g} s)"

@@ -10,13 +10,15 @@ Three trials run alternately in the same process, so load on the machine hits th
   overhead. The command delay line is the one part left out: one period of latency changes the trial;
 - ``lab``: the full ``lab`` trial. It also does the trial's own extra work (noisy poses make the IK
   iterate more, the robots stop more often and take more steps): its per-step ratio counts that,
-  the whole-trial ratio the extra steps too.
+  the whole-trial ratio the extra steps too. Its per-step ratio without the IK solves' own time
+  (their wall time, from the step records, taken out of both trials) leaves the more iterations out.
 
 Each ratio is printed in wall time and in CPU time (``time.process_time``: on a shared machine the
 time the process was not running is left out). Run with
 ``pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s``; no assertion on time.
 """
 
+import math
 import statistics
 import time
 
@@ -32,6 +34,7 @@ ZERO_EFFECT = [
     "conditions.pose_bias_m=1e-300", "conditions.heading_bias_deg=1e-300", "conditions.command_delay_steps=0",
     "conditions.link_loss_rate=1e-300", "conditions.link_jitter_s=1e-12",
 ]
+UNITS = ("step", "trial", "step_ex_ik")
 KINDS = {"ideal": ["conditions=ideal"], "zero_effect": ZERO_EFFECT, "lab": ["conditions=lab"]}
 
 
@@ -48,7 +51,7 @@ def test_kinematic_trial_under_conditions(benchmark, kind):
 
 
 def _alternating(rounds: int) -> dict[str, float]:
-    times = {(clock, unit, k): [] for clock in ("wall", "cpu") for unit in ("step", "trial") for k in KINDS}
+    times = {(clock, unit, k): [] for clock in ("wall", "cpu") for unit in UNITS for k in KINDS}
     metrics = {}
     for _ in range(rounds):
         for kind, overrides in KINDS.items():
@@ -58,9 +61,11 @@ def _alternating(rounds: int) -> dict[str, float]:
             spent = {"wall": time.perf_counter() - tic, "cpu": time.process_time() - cpu}
             assert outcome.metrics["reached_goal"], outcome.metrics["failure"]
             metrics[kind] = outcome.metrics
+            ik_s = math.fsum(t for r in outcome.records for t in (r.ik_time_leader_s, r.ik_time_follower_s) if t == t)
             for clock, value in spent.items():
                 times[clock, "trial", kind].append(value)
                 times[clock, "step", kind].append(value / outcome.metrics["steps"])
+                times[clock, "step_ex_ik", kind].append((value - ik_s) / outcome.metrics["steps"])
     ideal, zero = metrics["ideal"], metrics["zero_effect"]
     same = [k for k in ideal if not k.endswith("_s") or k == "load_length_error_max_m"]
     assert {k: zero[k] for k in same} == {k: ideal[k] for k in same}, "the zero-effect trial is not the ideal one"
@@ -70,17 +75,19 @@ def _alternating(rounds: int) -> dict[str, float]:
 
     return {
         f"{kind}_{clock}_{unit}": ratio(clock, unit, kind)
-        for kind in ("zero_effect", "lab") for clock in ("wall", "cpu") for unit in ("step", "trial")
+        for kind in ("zero_effect", "lab") for clock in ("wall", "cpu") for unit in UNITS
     } | {f"{kind}_steps": metrics[kind]["steps"] for kind in KINDS}
 
 
 def test_lab_over_ideal_ratio(benchmark, request):
-    rounds = 9 if request.config.getoption("--benchmark-only", default=False) else 1
+    rounds = 15 if request.config.getoption("--benchmark-only", default=False) else 1
     ratios = benchmark.pedantic(_alternating, args=(rounds,), rounds=1, iterations=1)
     benchmark.extra_info |= ratios
     print(f"\nkinematic PNG trial, over ideal, median of {rounds} alternating rounds "
           f"(steps: ideal {ratios['ideal_steps']}, lab {ratios['lab_steps']}):")
     for kind, label in (("zero_effect", "harness overhead (lab machinery, zero effect)"), ("lab", "conditions=lab")):
-        print(f"  {label}: per step {ratios[f'{kind}_wall_step']:.3f}, whole trial {ratios[f'{kind}_wall_trial']:.3f} "
-              f"(wall); per step {ratios[f'{kind}_cpu_step']:.3f}, whole trial {ratios[f'{kind}_cpu_trial']:.3f} (CPU)")
+        r = {key.removeprefix(f"{kind}_"): value for key, value in ratios.items()}
+        print(f"  {label}: per step {r['wall_step']:.3f}, whole trial {r['wall_trial']:.3f} (wall); "
+              f"per step {r['cpu_step']:.3f}, whole trial {r['cpu_trial']:.3f} (CPU); "
+              f"per step without the IK solves {r['wall_step_ex_ik']:.3f} (wall)")
     assert all(value > 0 for value in ratios.values())
