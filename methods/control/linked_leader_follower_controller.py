@@ -9,6 +9,7 @@ With an ideal link this reduces to `LeaderFollowerController`, which the trial t
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -83,17 +84,24 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
                 pose_f.to_base(goal_f), pose_f.to_base(got.leader_ee_world), self.load_length_m, f.joints, dt
             )
             joints_f = follow.q
-        for a, res in ((lead_i, lead), (follow_i, follow)):
-            if res is not None and not res.feasible:
-                self.ik_failures += 1
-                role = "leader" if a == lead_i else "follower"
-                self.events.add(t, "warning", f"robot{a + 1} {role} IK infeasible: {res.status}")
-        times = [res.solve_time_s if res is not None else float("nan") for res in (lead, follow)]
-        self.ik_time = (times[0], times[1]) if lead_i == 0 else (times[1], times[0])
-        q = {lead_i: q_l, follow_i: joints_f}
-        self.joints_cmd = (q[0], q[1])
+        if lead is not None and not lead.feasible:
+            self._infeasible(t, lead_i, "leader", lead.status)
+        if follow is not None and not follow.feasible:
+            self._infeasible(t, follow_i, "follower", follow.status)
+        time_l = lead.solve_time_s if lead is not None else math.nan
+        time_f = follow.solve_time_s if follow is not None else math.nan
         self._commanded = True
-        return [RobotCommand(vel[a][0], vel[a][1], q[a]) for a in range(2)]
+        (v_l, w_l), (v_f, w_f) = vel[lead_i], vel[follow_i]
+        if lead_i == 0:
+            self.ik_time, self.joints_cmd = (time_l, time_f), (q_l, joints_f)
+            return [RobotCommand(v_l, w_l, q_l), RobotCommand(v_f, w_f, joints_f)]
+        self.ik_time, self.joints_cmd = (time_f, time_l), (joints_f, q_l)
+        return [RobotCommand(v_f, w_f, joints_f), RobotCommand(v_l, w_l, q_l)]
+
+    def _infeasible(self, t: float, a: int, role: str, status: str) -> None:
+        """Count and report robot ``a``'s infeasible IK step at ``t`` [s]."""
+        self.ik_failures += 1
+        self.events.add(t, "warning", f"robot{a + 1} {role} IK infeasible: {status}")
 
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The follower reports; the leader decides from what reached it, or waits (a hold)."""
@@ -104,7 +112,8 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         link, t = self.link, observation.time_s
         lead_i, follow_i = self.leader, 1 - self.leader
         ack, holding = self._follower_said
-        link.follower_reports(t, FollowerStatus(self._step, observation.robots[follow_i].pose.xy, ack, holding))
+        pose_f = observation.robots[follow_i].pose
+        link.follower_reports(t, FollowerStatus(self._step, (pose_f.x, pose_f.y), ack, holding))
         self._step += 1
         view = link.leader_view(t)
         self._leader_doubt = view.periods
@@ -112,10 +121,11 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         if view.stale:
             self.decision = hold_decision(self.decision)
         elif view.periods == 0:
-            xy = [observation.robots[lead_i].pose.xy, view.message.base_xy]
+            pose_l = observation.robots[lead_i].pose
+            xy = [(pose_l.x, pose_l.y), view.message.base_xy]
             self.decision = self.sync.update(np.array(xy if lead_i == 0 else xy[::-1]))
         # in doubt the decision is kept: the leader repeats its command
-        if link.hold_exceeds_abort(hold_s):
+        if hold_s > 0.0 and link.hold_exceeds_abort(hold_s):
             self.failure = (
                 f"link: robot{lead_i + 1} and robot{follow_i + 1} held {hold_s:.1f} s without hearing each other "
                 f"(conditions.link_abort_s = {link.levels.link_abort_s:g} s)"
