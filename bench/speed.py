@@ -11,7 +11,7 @@ sim=kinematic`` process; the kinematic PNG trial loop on the paper scenario with
 references; leader and follower IK on both SQP paths, their speed-up over SLSQP and residuals;
 the SLQ MPC period (both robots, N = 20); the RRT-sampling period; ``conditions=lab`` against
 ``ideal``; the whole PyBullet trial and its share of plain ``stepSimulation``; a short sweep's
-per-trial overhead and a joblib sweep against a sequential one; PRM on one world and on every
+per-trial overhead and the warm and joblib launchers against a sequential sweep; PRM on one world and on every
 planning world; OMPL's planners; the motion check; the emulated OpenCR bus exchange and the
 paced loop's jitter. The install time is not measured here (a fresh venv: see the README).
 """
@@ -69,10 +69,10 @@ def measure(quick: bool) -> list[Figure]:
         figures += _guarded("PyBullet", "python -m bench", lambda: f.pybullet_trial(4.0 if quick else None))
         figures += _guarded("sweep", "python -m bench -m", lambda: f.sweep_overhead(2 if quick else 10, out))
         if quick:
-            figures.append(Figure("kinematic sweep, joblib vs sequential", SKIPPED, load(),
+            figures.append(Figure("kinematic sweep, warm and joblib launchers vs sequential", SKIPPED, load(),
                                   "python -m bench.sweep_benchmark"))
         else:
-            figures += _guarded("joblib sweep", "python -m bench.sweep_benchmark", lambda: h.parallel_sweep(10))
+            figures += _guarded("parallel sweep", "python -m bench.sweep_benchmark", lambda: h.parallel_sweep(10))
         figures += _guarded("PRM search", "python -m bench.plan_benchmark",
                             lambda: f.planner_search(2 if quick else 10, ["corridor_bend"]))
         worlds = planning_worlds()

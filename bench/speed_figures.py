@@ -193,25 +193,48 @@ def mpc_period(periods: int) -> Figure:
         pts += [(-r, -i / n_line) for i in range(1, n_line + 1)]
         return np.array([(x, y, z) for x, y in pts])
 
+    from methods.mpc.slq_kernel_path import PATH_VARIABLE, kernel_problem
+    from methods.mpc.slq_mpc_group import SlqMpcGroup
+
     q0 = np.array([0.0, 0.08599610, 0.89377138, -0.97976748])
     kin = OmxKinematics.from_arm_model(ArmModel.from_urdf(urdf_path()))
     paths = [paper_path(1.0), paper_path(1.65)]
     times = ReferenceTrajectory.synchronised_times(np.stack(paths), 0.15)
-    mpcs = [SlqMpc(p, kin, waypoint_times_s=times, horizon=20, iterations=3) for p in paths]
-    poses, qs, t = [Pose2D(1.0, -1.15, math.pi / 2), Pose2D(1.65, -1.15, math.pi / 2)], [q0, q0], 0.0
+
+    def medians_on(path: str) -> list[float]:
+        """Both robots' periods in one `SlqMpcGroup` call on ``path`` (compiled or python) [s]."""
+        before = os.environ.get(PATH_VARIABLE)
+        os.environ[PATH_VARIABLE] = path
+        try:
+            group = SlqMpcGroup([SlqMpc(p, kin, waypoint_times_s=times, horizon=20, iterations=3) for p in paths])
+        finally:
+            if before is None:
+                os.environ.pop(PATH_VARIABLE, None)
+            else:
+                os.environ[PATH_VARIABLE] = before
+        poses, qs, t = [Pose2D(1.0, -1.15, math.pi / 2), Pose2D(1.65, -1.15, math.pi / 2)], [q0, q0], 0.0
+        samples = []
+        for k in range(10 + periods):
+            tic = time.perf_counter()
+            commands = group.commands(poses, qs, t)
+            if k >= 10:  # past the cold start
+                samples.append(time.perf_counter() - tic)
+            for a, cmd in enumerate(commands):
+                poses[a] = integrate_unicycle(poses[a], cmd.v, cmd.omega, 0.08)
+                qs[a] = cmd.joints
+            t += 0.08
+        return samples
+
     at = load()
-    samples = []
-    for k in range(10 + periods):
-        tic = time.perf_counter()
-        for a in range(2):
-            cmd = mpcs[a].command(poses[a], qs[a], t)
-            poses[a] = integrate_unicycle(poses[a], cmd.v, cmd.omega, 0.08)
-            qs[a] = cmd.joints
-        if k >= 10:  # past the cold start
-            samples.append(time.perf_counter() - tic)
-        t += 0.08
-    return Figure("SLQ MPC period, both robots, N = 20 [ms]", spread(samples, 1e3, ".2f"), at,
-                  "pytest tests/benchmarks/test_bench_baselines.py --benchmark-only -k slq")
+    python = medians_on("python")
+    if kernel_problem() is None:
+        compiled = medians_on("compiled")
+        value = (f"compiled {spread(compiled, 1e3, '.3f')}; Python loop {statistics.median(python) * 1e3:.2f} "
+                 f"({statistics.median(python) / statistics.median(compiled):.0f}x)")
+    else:
+        value = f"Python loop {spread(python, 1e3, '.2f')} (no compiled kernel: {kernel_problem()})"
+    return Figure("SLQ MPC period, both robots in one call, N = 20 [ms]", value, at,
+                  "pytest tests/benchmarks/test_bench_slq_kernel.py --benchmark-only")
 
 
 def rrt_period(calls: int) -> Figure:

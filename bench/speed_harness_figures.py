@@ -126,7 +126,7 @@ def hardware_loop(periods: int, paced_steps: int) -> list[Figure]:
 
 
 def parallel_sweep(seeds: int, jobs: int = 2) -> Figure:
-    """A kinematic sweep of png, rrt, mpc × ``seeds`` seeds: joblib launcher against the basic one [s]."""
+    """A kinematic sweep of png, rrt, mpc × ``seeds`` seeds: the warm and joblib launchers against the basic one [s]."""
     from bench.sweep_benchmark import run_sweep
 
     at = load()
@@ -134,10 +134,12 @@ def parallel_sweep(seeds: int, jobs: int = 2) -> Figure:
         methods = ("png", "rrt", "mpc")
         kwargs = {"methods": methods, "seeds": seeds, "overrides": ("sim=kinematic", "log_mcap=false")}
         sequential = run_sweep(Path(tmp) / "sequential", jobs=None, **kwargs)
-        parallel = run_sweep(Path(tmp) / "joblib", jobs=jobs, **kwargs)
+        warm = run_sweep(Path(tmp) / "warm", jobs=jobs, launcher="warm", **kwargs)
+        joblib = run_sweep(Path(tmp) / "joblib", jobs=jobs, launcher="joblib", **kwargs)
     trials = len(methods) * seeds
-    ok = sequential.returncode == 0 and parallel.returncode == 0
-    value = (f"joblib {parallel.wall_s:.1f} s, sequential {sequential.wall_s:.1f} s: "
-             f"{sequential.wall_s / parallel.wall_s:.2f}x ({jobs} jobs)") if ok else "a sweep failed"
-    return Figure(f"{trials}-trial kinematic sweep, joblib vs sequential", value, at,
-                  f"python -m bench.sweep_benchmark --seeds {seeds}")
+    ok = sequential.returncode == 0 and warm.returncode == 0 and joblib.returncode == 0
+    value = (f"sequential {sequential.wall_s:.1f} s; warm {warm.wall_s:.1f} s "
+             f"({sequential.wall_s / warm.wall_s:.2f}x); joblib {joblib.wall_s:.1f} s "
+             f"({sequential.wall_s / joblib.wall_s:.2f}x); {jobs} workers") if ok else "a sweep failed"
+    return Figure(f"{trials}-trial kinematic sweep, warm and joblib launchers vs sequential", value, at,
+                  f"python -m bench.sweep_benchmark --seeds {seeds} --launcher warm")

@@ -25,7 +25,7 @@ def test_speed_quick_prints_every_figure_with_load_and_command():
     expected = ["process", "reference=polyline", "reference=exact", "leader IK, SQP", "follower IK, SQP",
                 "leader IK, SQP python", "follower IK, SQP python", "speed-up over SLSQP", "speed-up over SLSQP",
                 "IK residuals", "SLQ MPC", "RRT-sampling", "conditions=lab", "whole PyBullet", "ceiling", "sweep",
-                "joblib vs sequential", "prm search", "prm search", "ompl_prm", "prmstar", "rrtconnect", "bitstar",
+                "launchers vs sequential", "prm search", "prm search", "ompl_prm", "prmstar", "rrtconnect", "bitstar",
                 "fmt", "motion check", "emulated OpenCR", "jitter"]
     assert len(rows) == len(expected), names
     for name, word in zip(names, expected, strict=True):
