@@ -50,7 +50,10 @@ def main(argv: list[str] | None = None) -> int:
     for robot, pose in zip(ROBOTS, _POSES, strict=True):
         rig.place(robot, pose, _REST_RAD)
     stop = threading.Event()
-    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    # Ctrl-C and SIGTERM end the serving explicitly: a SIGINT that the parent ignored (nohup, a
+    # background job, a test runner) would otherwise be ignored here too, as Python inherits it.
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
     try:
         rig.start()
         for robot in ROBOTS:

@@ -13,10 +13,16 @@ from hardware.drivers.dxl_port_handler import DxlPortHandler
 EXPECT = {"opencr": (200, 0x5000), "dynamixel": (12, 1020), "canopen": (11, 1020)}
 
 
+def _ignoring_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # what nohup or `cmd &` in a script leave to the child
+
+
+@pytest.mark.parametrize("sigint_ignored", [False, True], ids=["sigint", "sigint_inherited_ignored"])
 @pytest.mark.parametrize("device", ["opencr", "dynamixel", "canopen"])
-def test_the_standalone_emulator_serves_dynamixel_sdk_until_ctrl_c(device):
+def test_the_standalone_emulator_serves_dynamixel_sdk_until_ctrl_c(device, sigint_ignored):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hardware.emulate", device], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [sys.executable, "-m", "hardware.emulate", device], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=_ignoring_sigint if sigint_ignored else None,
     )
     try:
         lines = [proc.stdout.readline().strip() for _ in range(2)]
