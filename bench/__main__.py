@@ -44,7 +44,7 @@ def run(cfg: DictConfig) -> float | list[float]:
     install_stop_handlers()  # also in a launcher's worker process: SIGINT and SIGTERM stop the trial
     hc = HydraConfig.get()
     if hc.mode == RunMode.MULTIRUN:
-        stop_when_parent_dies()
+        stop_when_parent_dies(Path(hc.runtime.output_dir), Path(hc.sweep.dir))
     if cfg.get("tuning") is not None and hc.mode == RunMode.MULTIRUN:  # a tuning study's trial (bench/tuning)
         from bench.tuning.tuning_job import run_tuning_job
 

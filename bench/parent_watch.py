@@ -13,6 +13,7 @@ import socket
 import sys
 import threading
 import time
+from pathlib import Path
 
 #: The environment variable through which `python -m bench` tells its workers its process id.
 SWEEP_PARENT_ENV = "BENCH_SWEEP_PARENT_PID"
@@ -34,11 +35,14 @@ def announce_parent() -> None:
     os.environ[SWEEP_PARENT_ENV] = f"{os.getpid()}@{socket.gethostname()}"
 
 
-def stop_when_parent_dies() -> bool:
+def stop_when_parent_dies(run_dir: Path | None = None, sweep_dir: Path | None = None) -> bool:
     """In a worker process of the announced parent: watch it (once per process); exit if it is gone already.
 
     Watched are the parent's direct children on its machine (joblib's workers); a cluster job
-    on another machine, or a job the parent did not start itself, is left alone.
+    on another machine, or a job the parent did not start itself, is left alone. A job whose
+    parent is gone already gets, before the worker exits, the metrics and row of an interrupted
+    trial in ``run_dir`` (the folder its launcher made), so every started point of the sweep has
+    its row.
 
     Returns:
         Whether a watcher runs in this process.
@@ -50,6 +54,10 @@ def stop_when_parent_dies() -> bool:
     if not _alive(parent):  # killed before this job even started: nobody will collect its result
         sys.stderr.write(f"error: the sweep's process {parent} is gone; this worker stops\n")
         sys.stderr.flush()
+        if run_dir is not None and sweep_dir is not None and not (run_dir / "metrics.json").exists():
+            from bench.sweep_accounting import record_interrupted_run
+
+            record_interrupted_run(run_dir, sweep_dir, "interrupted (the sweep's process was killed)", gather=False)
         os._exit(128 + signal.SIGTERM)
     if os.getppid() != parent:
         return False
