@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import hashlib
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -21,8 +19,9 @@ from methods.ik.ik_solver import IKResult, IKStatus
 from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 from methods.ik.sqp_python_loop import SqpPythonLoop, SqpSettings
+from methods.kernel_choice import build_problem, path_choice
 
-__all__ = ["PATHS", "PATH_VARIABLE", "ProxsuiteSQP", "kernel_problem", "sqp_path"]
+__all__ = ["PATH_VARIABLE", "ProxsuiteSQP", "kernel_problem", "sqp_path"]
 
 #: The leader's problem has no leader end effector; the kernel ignores this argument then.
 _NO_LEADER = np.zeros(3)
@@ -31,7 +30,6 @@ _FLOAT64 = np.dtype(np.float64)
 _KERNEL_SOURCE = Path(__file__).with_name("sqp_kernel.cpp")
 #: The environment variable that chooses the SQP loop's path, and its values.
 PATH_VARIABLE = "LF_SQP_KERNEL"
-PATHS = ("auto", "compiled", "python")
 #: What each path costs: median solve times of `python -m bench.ik_benchmark --rounds 5` (both sets
 #: and roles, two runs on the project's busy 2-core machine: 23-42 us compiled, 105-193 us in Python).
 _COST = {
@@ -52,9 +50,7 @@ def sqp_path() -> tuple[str, str]:
         ConfigError: ``LF_SQP_KERNEL`` holds another value, or (key ``name``) the compiled kernel is
             asked for and not built, or built from another ``sqp_kernel.cpp``.
     """
-    choice = os.environ.get(PATH_VARIABLE, "auto").strip().lower() or "auto"
-    if choice not in PATHS:
-        raise ConfigError(PATH_VARIABLE, f"is {choice!r}; allowed: {', '.join(PATHS)}")
+    choice = path_choice(PATH_VARIABLE)
     if choice == "python":
         return "python", f"{PATH_VARIABLE}=python"
     problem = kernel_problem()
@@ -67,14 +63,7 @@ def sqp_path() -> tuple[str, str]:
 @functools.cache
 def kernel_problem() -> str | None:
     """What keeps the compiled kernel from running here, in a few words (None: nothing)."""
-    try:
-        from methods.ik import _sqp_kernel
-    except ImportError:
-        return "not built"
-    if _KERNEL_SOURCE.is_file():
-        if hashlib.sha256(_KERNEL_SOURCE.read_bytes()).hexdigest() != _sqp_kernel.SOURCE_SHA256:
-            return f"stale (built from another {_KERNEL_SOURCE.name})"
-    return None
+    return build_problem("methods.ik._sqp_kernel", _KERNEL_SOURCE)
 
 
 @functools.cache
@@ -184,7 +173,7 @@ class ProxsuiteSQP(IKSolverBase):
         path: The SQP loop's path, ``compiled`` or ``python`` (`sqp_path`).
 
     Raises:
-        ConfigError: A parameter out of range, ``LF_SQP_KERNEL`` not one of `PATHS`, or (key
+        ConfigError: A parameter out of range, ``LF_SQP_KERNEL`` not one of `methods.kernel_choice.PATHS`, or (key
             ``name``) the compiled kernel asked for and not built, or built from another source
             than the one beside it.
     """

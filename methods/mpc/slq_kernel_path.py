@@ -9,17 +9,15 @@ built. The first `SlqMpc` of a process prints one line saying which path runs.
 from __future__ import annotations
 
 import functools
-import hashlib
-import os
 import sys
 from pathlib import Path
 from types import ModuleType
 
 from methods.errors import ConfigError
+from methods.kernel_choice import build_problem, path_choice
 
 #: The environment variable that chooses the path, and its values.
 PATH_VARIABLE = "LF_SLQ_KERNEL"
-PATHS = ("auto", "compiled", "python")
 #: The kernel's source, beside this file in a source checkout (not in an installed wheel).
 _KERNEL_SOURCE = Path(__file__).with_name("slq_kernel.cpp")
 #: What each path costs per control period, both robots, N = 20: medians of
@@ -38,9 +36,7 @@ def slq_path() -> tuple[str, str]:
         ConfigError: ``LF_SLQ_KERNEL`` holds another value, or (key ``LF_SLQ_KERNEL``) the
             kernel is asked for and not built, or built from another ``slq_kernel.cpp``.
     """
-    choice = os.environ.get(PATH_VARIABLE, "auto").strip().lower() or "auto"
-    if choice not in PATHS:
-        raise ConfigError(PATH_VARIABLE, f"is {choice!r}; allowed: {', '.join(PATHS)}")
+    choice = path_choice(PATH_VARIABLE)
     if choice == "python":
         return "python", f"{PATH_VARIABLE}=python"
     problem = kernel_problem()
@@ -59,14 +55,7 @@ def slq_path() -> tuple[str, str]:
 @functools.cache
 def kernel_problem() -> str | None:
     """What keeps the compiled kernel from running here, in a few words (None: nothing)."""
-    try:
-        from methods.mpc import _slq_kernel
-    except ImportError:
-        return "not built"
-    if _KERNEL_SOURCE.is_file():
-        if hashlib.sha256(_KERNEL_SOURCE.read_bytes()).hexdigest() != _slq_kernel.SOURCE_SHA256:
-            return f"stale (built from another {_KERNEL_SOURCE.name})"
-    return None
+    return build_problem("methods.mpc._slq_kernel", _KERNEL_SOURCE)
 
 
 def kernel_module() -> ModuleType:
