@@ -65,7 +65,7 @@ def measure(quick: bool) -> list[Figure]:
         figures += _guarded("RRT", "pytest tests/benchmarks/test_bench_baselines.py",
                             lambda: f.rrt_period(20 if quick else 500))
         figures += _guarded("conditions", "pytest tests/benchmarks/test_bench_conditions.py",
-                            lambda: f.conditions_ratio(1 if quick else 3))
+                            lambda: f.conditions_ratio(1 if quick else 15))
         figures += _guarded("PyBullet", "python -m bench", lambda: f.pybullet_trial(4.0 if quick else None))
         figures += _guarded("sweep", "python -m bench -m", lambda: f.sweep_overhead(2 if quick else 10, out))
         if quick:

@@ -253,22 +253,14 @@ def rrt_period(calls: int) -> Figure:
 
 
 def conditions_ratio(rounds: int) -> Figure:
-    """``conditions=lab`` over ``ideal``, kinematic PNG trial, alternated: per step and per trial."""
+    """``conditions=lab`` over ``ideal``, kinematic PNG trial, alternated (`bench.conditions_cost`)."""
+    from bench.conditions_cost import alternating
+
     at = load()
-    per_step: dict[str, list[float]] = {"ideal": [], "lab": []}
-    whole: dict[str, list[float]] = {"ideal": [], "lab": []}
-    for _ in range(rounds):
-        for conditions in ("ideal", "lab"):
-            trial = _trial(["sim=kinematic", f"conditions={conditions}"])
-            tic = time.perf_counter()
-            outcome = trial.run()
-            wall = time.perf_counter() - tic
-            whole[conditions].append(wall)
-            per_step[conditions].append(wall / outcome.metrics["steps"])
-    step = statistics.median(per_step["lab"]) / statistics.median(per_step["ideal"])
-    trial = statistics.median(whole["lab"]) / statistics.median(whole["ideal"])
+    r, _ = alternating(rounds)
     return Figure("`conditions=lab` against `ideal`, kinematic trial [ratio]",
-                  f"{step:.2f}x per step, {trial:.2f}x per trial (n={rounds} each)", at,
+                  f"harness overhead (lab, zero effect) {r['zero_effect_wall_step']:.2f}x per step; lab "
+                  f"{r['lab_wall_step']:.2f}x per step, {r['lab_wall_trial']:.2f}x per trial (n={rounds} each)", at,
                   "pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s")
 
 
