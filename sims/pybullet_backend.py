@@ -175,18 +175,19 @@ class PybulletBackend:
         for robot, cmd in zip(self._robots, commands, strict=True):
             robot.command(cmd.v, cmd.omega, cmd.joints, self.dt_s)
         n = self._substeps
-        physics_dt = self._world.physics_dt_s
         sums = [0.0] * 6
         tension = 0.0
         check_obstacles = self._failure is None and bool(self._world.obstacle_bodies)
-        for k in range(1, n + 1):
-            for robot in self._robots:
-                robot.apply(k / n, physics_dt)
-            tension += self._rod.apply_spring()
-            self._world.step()
-            self._rod.add_fixture_forces(sums)
+        robot1, robot2 = self._robots
+        rod, world = self._rod, self._world
+        for k in range(n):
+            robot1.apply(k)
+            robot2.apply(k)
+            tension += rod.apply_spring()
+            world.step()
+            rod.add_fixture_forces(sums)
             if check_obstacles and self._failure is None:
-                self._failure = self._obstacle_collision((self._steps + k / n) * self.dt_s)
+                self._failure = self._obstacle_collision((self._steps + (k + 1) / n) * self.dt_s)
         if self._failure is None and self._world.touching(self._robots[0].body, self._robots[1].body):
             self._failure = f"collision: robot1 with robot2 at t={(self._steps + 1) * self.dt_s:.2f} s"
         forces = np.array(sums).reshape(2, 3)

@@ -92,21 +92,22 @@ class PybulletRobot:
         self._com_in_base = (info[3], info[4])
         self._base_in_com = p.invertTransform(info[3], info[4])
         self.drive = PybulletDriveLimiter(limits, config.wheel_max_speed_radps)
-        self._q_from = np.zeros(len(self.arm_joints))
-        self._q_to = np.zeros(len(self.arm_joints))
-        self._wheel_ref = [0.0, 0.0]
-        self._dt_s = 1.0
-        self._arm_plan: list[tuple[int, float, float, float, float]] = []
-        self._arm_from: list[float] = []
-        self._arm_move: list[float] = []
-        self._arm_speed: list[float] = []
-        self._clamp_due = True
-        # the motors' constant arguments, built once (they are passed every physics step)
-        self._wheel_gains = ([config.wheel_torque_nm] * 2, [config.wheel_position_gain] * 2, [1.0, 1.0])
+        #: The wheels then the arm: every physics step sets these six motors in one call.
+        self.motor_joints = self.wheel_joints + self.arm_joints
         n_arm = len(self.arm_joints)
-        self._arm_gains = (
-            [config.arm_torque_nm] * n_arm, [config.arm_position_gain] * n_arm, [config.arm_velocity_gain] * n_arm
-        )
+        # the motors' constant arguments, built once (they are passed every physics step)
+        self._motor_forces = [config.wheel_torque_nm] * 2 + [config.arm_torque_nm] * n_arm
+        self._motor_position_gains = [config.wheel_position_gain] * 2 + [config.arm_position_gain] * n_arm
+        self._motor_velocity_gains = [1.0, 1.0] + [config.arm_velocity_gain] * n_arm
+        self._physics_dt_s = 1.0 / config.physics_rate_hz
+        self._q_from = np.zeros(n_arm)
+        self._q_to = np.zeros(n_arm)
+        self._wheel_ref = (0.0, 0.0)
+        # the period's motor arguments per physics step (`command` builds them, `apply` sends them)
+        self._wheel_speeds: list[tuple[float, float]] = []
+        self._targets: list[list[float]] = []
+        self._velocities: list[list[float]] = []
+        self._fractions = np.zeros(0)
 
     def scale_wheel_friction(self, factors: Sequence[float]) -> None:
         """Multiply the (left, right) wheels' friction by ``factors`` (a run-to-run spread, ``conditions``)."""
@@ -136,16 +137,49 @@ class PybulletRobot:
                 physicsClientId=cid,
             )
         self.drive.reset()
-        self._clamp_due = True
-        self._wheel_ref = [0.0, 0.0]
         self._q_from = q.copy()
         self._q_to = q.copy()
-        self._plan_arm()
-        self.apply(1.0, 1.0)
+        self._hold(q)
         return q
 
+    def _hold(self, q: np.ndarray) -> None:
+        """Hold the wheels still and the arm at ``q`` [rad]; give the arm motors their rate limit."""
+        cid = self.client
+        cfg = self._config
+        self._wheel_ref = (0.0, 0.0)  # the wheels were just reset to angle 0
+        p.setJointMotorControlArray(
+            self.body,
+            self.wheel_joints,
+            p.POSITION_CONTROL,
+            targetPositions=[0.0, 0.0],
+            targetVelocities=[0.0, 0.0],
+            forces=self._motor_forces[:2],
+            positionGains=self._motor_position_gains[:2],
+            velocityGains=self._motor_velocity_gains[:2],
+            physicsClientId=cid,
+        )
+        # maxVelocity (the joint-rate limit) is only taken by the per-joint call, and PyBullet keeps it for
+        # the motor (a later array call leaves it): set it here, then one array call per physics step
+        for j, qj, vmax in zip(self.arm_joints, q.tolist(), self._limits.joint_velocity_radps.tolist(), strict=True):
+            p.setJointMotorControl2(
+                self.body,
+                j,
+                p.POSITION_CONTROL,
+                targetPosition=qj + 0.0,  # -0.0 -> 0.0 as before
+                targetVelocity=0.0,
+                force=cfg.arm_torque_nm,
+                positionGain=cfg.arm_position_gain,
+                velocityGain=cfg.arm_velocity_gain,
+                maxVelocity=vmax,
+                physicsClientId=cid,
+            )
+
     def command(self, v: float, omega: float, joints: np.ndarray, dt_s: float) -> tuple[float, float, np.ndarray]:
-        """Take one control step's command; return (v, omega) and joint targets as limited."""
+        """Take one control step's command; return (v, omega) and joint targets as limited.
+
+        Plans the period's physics steps: the ramped wheel speeds and the arm's interpolated
+        targets, so that `apply` only measures the wheels and sends the motors.
+        """
         lim = self._limits
         v_c, w_c = self.drive.set_target(v, omega)
         target = np.asarray(joints, dtype=float)
@@ -155,71 +189,70 @@ class PybulletRobot:
         max_move = lim.joint_velocity_radps * dt_s
         self._q_from = self._q_to
         self._q_to = self._q_from + np.clip(target - self._q_from, -max_move, max_move)
-        self._dt_s = dt_s
-        self._plan_arm()
+        n = self._config.substeps(dt_s)
+        if len(self._fractions) != n:
+            self._fractions = np.arange(1, n + 1) / n  # k / n, as Python's division rounds it
+        delta = self._q_to - self._q_from
+        arm_speed = (delta / dt_s).tolist()
+        # the reference moves linearly from the previous target to the new one over the period
+        arm_targets = (self._q_from + self._fractions[:, None] * delta).tolist()
+        self._wheel_speeds = self._ramped_wheel_speeds(n)
+        self._targets = [[0.0, 0.0, *row] for row in arm_targets]  # the wheels' two are set by `apply`
+        self._velocities = [[*speeds, *arm_speed] for speeds in self._wheel_speeds]
         return v_c, w_c, self._q_to.copy()
 
-    def apply(self, fraction: float, physics_dt_s: float) -> None:
-        """Set the motors for the physics step ending at ``fraction`` (0..1] of the control period."""
-        # Runs every physics step: plain floats, no numpy temporaries.
+    def _ramped_wheel_speeds(self, n: int) -> list[tuple[float, float]]:
+        """The wheel speeds [rad/s] of each of the period's ``n`` physics steps, the drive's ramp advanced."""
+        drive, dt = self.drive, self._physics_dt_s
+        speeds: list[tuple[float, float]] = []
+        reference = drive.reference
+        for _ in range(n):
+            previous, reference = reference, drive.advance(dt)
+            if speeds and _same_floats(previous, reference):
+                break  # the ramp has reached its fixed point: every later step repeats it
+            speeds.append(drive.wheel_speeds(*reference))
+        return speeds + [speeds[-1]] * (n - len(speeds))
+
+    def apply(self, k: int) -> None:
+        """Set the motors for physics step ``k`` (0-based) of the period `command` planned."""
+        # Runs every physics step: plain floats, positional arguments (PyBullet's keyword parsing costs more
+        # than the call), one motor call for the six joints.
         cid = self.client
-        v, w = self.drive.advance(physics_dt_s)
-        speeds = self.drive.wheel_speeds(v, w)
+        (left, _, _, _), (right, _, _, _) = p.getJointStates(self.body, self.wheel_joints, cid)
+        speed_left, speed_right = self._wheel_speeds[k]
+        dt = self._physics_dt_s
+        ref_left, ref_right = self._wheel_ref
         # Velocity loop with integral action, as the XM430's velocity mode (PI): the wheel follows the
         # integral of its speed reference, kept within a window of the measured angle (anti-windup).
-        states = p.getJointStates(self.body, self.wheel_joints, physicsClientId=cid)
-        window = WHEEL_WINDUP_WINDOW_RAD
-        ref = self._wheel_ref
-        for i in (0, 1):
-            measured = states[i][0]
-            ref[i] = min(max(ref[i] + speeds[i] * physics_dt_s, measured - window), measured + window)
-        forces, gains, velocity_gains = self._wheel_gains
+        # min(max(ref, lo), hi) written out (bit for bit the same).
+        ref_left += speed_left * dt
+        low, high = left - WHEEL_WINDUP_WINDOW_RAD, left + WHEEL_WINDUP_WINDOW_RAD
+        if low > ref_left:
+            ref_left = low
+        if high < ref_left:
+            ref_left = high
+        ref_right += speed_right * dt
+        low, high = right - WHEEL_WINDUP_WINDOW_RAD, right + WHEEL_WINDUP_WINDOW_RAD
+        if low > ref_right:
+            ref_right = low
+        if high < ref_right:
+            ref_right = high
+        self._wheel_ref = (ref_left, ref_right)
+        targets = self._targets[k]
+        targets[0] = ref_left
+        targets[1] = ref_right
+        # (body, joints, mode, targetPositions, targetVelocities, forces, positionGains, velocityGains, client)
         p.setJointMotorControlArray(
             self.body,
-            self.wheel_joints,
+            self.motor_joints,
             p.POSITION_CONTROL,
-            targetPositions=ref,
-            targetVelocities=speeds,
-            forces=forces,
-            positionGains=gains,
-            velocityGains=velocity_gains,
-            physicsClientId=cid,
+            targets,
+            self._velocities[k],
+            self._motor_forces,
+            self._motor_position_gains,
+            self._motor_velocity_gains,
+            cid,
         )
-        if self._clamp_due:
-            cfg = self._config
-            # maxVelocity (the joint-rate limit) is only taken by the per-joint call, and PyBullet
-            # keeps it for the motor: set it once, then one array call per physics step
-            self._clamp_due = False
-            for j, q0, dq, qd, vmax in self._arm_plan:
-                p.setJointMotorControl2(self.body, j, p.POSITION_CONTROL, targetPosition=q0 + fraction * dq,
-                                        targetVelocity=qd, force=cfg.arm_torque_nm, positionGain=cfg.arm_position_gain,
-                                        velocityGain=cfg.arm_velocity_gain, maxVelocity=vmax, physicsClientId=cid)
-            return
-        forces, gains, velocity_gains = self._arm_gains
-        p.setJointMotorControlArray(
-            self.body,
-            self.arm_joints,
-            p.POSITION_CONTROL,
-            targetPositions=[q0 + fraction * dq for q0, dq in zip(self._arm_from, self._arm_move, strict=True)],
-            targetVelocities=self._arm_speed,
-            forces=forces,
-            positionGains=gains,
-            velocityGains=velocity_gains,
-            physicsClientId=cid,
-        )
-
-    def _plan_arm(self) -> None:
-        """Per joint (index, start [rad], move [rad], speed [rad/s], rate limit [rad/s]) for this period."""
-        delta = self._q_to - self._q_from
-        self._arm_plan = [
-            (j, float(q0), float(dq), float(dq / self._dt_s), float(vmax))
-            for j, q0, dq, vmax in zip(
-                self.arm_joints, self._q_from, delta, self._limits.joint_velocity_radps, strict=True
-            )
-        ]
-        self._arm_from = [plan[1] for plan in self._arm_plan]
-        self._arm_move = [plan[2] for plan in self._arm_plan]
-        self._arm_speed = [plan[3] for plan in self._arm_plan]
 
     def true_pose(self) -> Pose2D:
         """Ground-truth pose of ``base_footprint`` projected on the floor."""
@@ -259,3 +292,8 @@ class PybulletRobot:
     def _base_frame(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         com_pos, com_orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
         return p.multiplyTransforms(com_pos, com_orn, *self._base_in_com)
+
+
+def _same_floats(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether two pairs of floats are the same to the bit (signed zeros told apart; no NaN here)."""
+    return a == b and all(math.copysign(1.0, x) == math.copysign(1.0, y) for x, y in zip(a, b, strict=True))

@@ -181,10 +181,12 @@ class PybulletRod:
 
     def apply_spring(self) -> float:
         """Set the spring-damper force for the next physics step; return the tension [N]."""
-        # `tension` inlined: this runs every physics step
-        q, qd, _, _ = p.getJointState(self.body, 0, physicsClientId=self.client)
-        tension = self._stiffness * float(q) + self._damping * float(qd)
-        p.setJointMotorControl2(self.body, 0, p.TORQUE_CONTROL, force=-tension, physicsClientId=self.client)
+        # `tension` inlined, positional arguments: this runs every physics step
+        cid = self.client
+        q, qd, _, _ = p.getJointState(self.body, 0, cid)
+        tension = self._stiffness * q + self._damping * qd
+        # (body, joint, mode, targetPosition, targetVelocity, force, ..., client); TORQUE_CONTROL reads force alone
+        p.setJointMotorControl2(self.body, 0, p.TORQUE_CONTROL, 0.0, 0.0, -tension, 0.1, 1.0, -1.0, cid)
         return tension
 
     def fixture_forces(self) -> np.ndarray:
@@ -193,13 +195,21 @@ class PybulletRod:
 
     def add_fixture_forces(self, sums: list[float]) -> list[float]:
         """Add the fixture forces (robot1 x, y, z, robot2 x, y, z) [N] to ``sums`` in place and return it."""
-        client = self.client
-        for i, ids in enumerate(self.constraints):
-            for c in ids:
-                fx, fy, fz = p.getConstraintState(c, physicsClientId=client)
-                sums[3 * i] += fx
-                sums[3 * i + 1] += fy
-                sums[3 * i + 2] += fz
+        cid = self.client
+        (a, b), (c, d) = self.constraints
+        a, b, c, d = (
+            p.getConstraintState(a, cid),
+            p.getConstraintState(b, cid),
+            p.getConstraintState(c, cid),
+            p.getConstraintState(d, cid),
+        )
+        # each hinge's two points added one after the other, as a += per point would
+        sums[0] = sums[0] + a[0] + b[0]
+        sums[1] = sums[1] + a[1] + b[1]
+        sums[2] = sums[2] + a[2] + b[2]
+        sums[3] = sums[3] + c[0] + d[0]
+        sums[4] = sums[4] + c[1] + d[1]
+        sums[5] = sums[5] + c[2] + d[2]
         return sums
 
     def axis(self) -> np.ndarray:
