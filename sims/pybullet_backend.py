@@ -15,7 +15,7 @@ from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 from sims.pybullet_config import PybulletConfig
 from sims.pybullet_quiet_import import p
 from sims.pybullet_recorder import PybulletRecorder
-from sims.pybullet_robot import PybulletRobot
+from sims.pybullet_robot import PybulletRobot, RobotMeasurement
 from sims.pybullet_rod import PybulletRod
 from sims.pybullet_wheel_odometry import PybulletWheelOdometry
 from sims.pybullet_world import PybulletWorld
@@ -194,9 +194,10 @@ class PybulletBackend:
         self._steps += 1
         self._last_forces = forces / n
         self._last_tension = tension / n
-        for robot, odometry in zip(self._robots, self._odometry, strict=True):
-            odometry.update(robot.wheel_angles(), self.dt_s)
-        reading = self._reading()
+        measured = (robot1.measure(), robot2.measure())
+        for m, odometry in zip(measured, self._odometry, strict=True):
+            odometry.update(m.wheels, self.dt_s)
+        reading = self._reading(measured)
         f1, f2 = reading.signals["fixture_force_robot1_n"], reading.signals["fixture_force_robot2_n"]
         self._force_max = max(self._force_max, f1, f2)
         self._force_sq_sum += f1 * f1 + f2 * f2
@@ -268,21 +269,21 @@ class PybulletBackend:
         if self._closed:
             raise BackendError("the PyBullet backend is closed")
 
-    def _reading(self) -> StepResult:
+    def _reading(self, measured: Sequence[RobotMeasurement] | None = None) -> StepResult:
+        """The reading of the robots as they are (``measured``: what `PybulletRobot.measure` read of them now)."""
+        if measured is None:
+            measured = [robot.measure() for robot in self._robots]
         truth_source = self.config.pose_source == "truth"
         states = []
         errors = []
-        for robot, odometry in zip(self._robots, self._odometry, strict=True):
-            truth = robot.true_pose()
-            ee, _ = robot.ee_frame()
+        for m, odometry in zip(measured, self._odometry, strict=True):
+            truth = m.pose
             if truth_source:
-                pose, (v, omega) = truth, robot.true_velocity()
+                pose, v, omega = truth, m.v, m.omega
             else:
                 pose, (v, omega) = odometry.pose, odometry.velocity
             errors.append(math.hypot(odometry.pose.x - truth.x, odometry.pose.y - truth.y))
-            states.append(
-                RobotState(pose=pose, pose_true=truth, joints=robot.joint_positions(), ee_position=ee, v=v, omega=omega)
-            )
+            states.append(RobotState(pose=pose, pose_true=truth, joints=m.joints, ee_position=m.ee, v=v, omega=omega))
         forces = self._last_forces
         signals = {
             "fixture_force_robot1_n": float(np.linalg.norm(forces[0])),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -24,6 +25,26 @@ CASTER_LINK_MARK = "caster"
 GRIPPER_JOINT_PREFIX = "gripper"
 #: Largest lead of a wheel's integrated reference over its measured angle in [rad] (anti-windup).
 WHEEL_WINDUP_WINDOW_RAD = 0.2
+
+
+class RobotMeasurement(NamedTuple):
+    """One robot's state after a control period, as `PybulletRobot.measure` reads it.
+
+    Attributes:
+        pose: Ground-truth pose of ``base_footprint`` on the floor in [m, m, rad].
+        v: Ground-truth speed along the heading in [m/s].
+        omega: Ground-truth turn rate about Z in [rad/s].
+        wheels: (left, right) wheel angles in [rad].
+        joints: (4,) arm joint angles in [rad].
+        ee: (3,) world position of the end-effector link frame in [m].
+    """
+
+    pose: Pose2D
+    v: float
+    omega: float
+    wheels: np.ndarray
+    joints: np.ndarray
+    ee: np.ndarray
 
 
 class PybulletRobot:
@@ -107,7 +128,10 @@ class PybulletRobot:
         self._wheel_speeds: list[tuple[float, float]] = []
         self._targets: list[list[float]] = []
         self._velocities: list[list[float]] = []
-        self._fractions = np.zeros(0)
+        self._period_s = 0.0
+        self._max_move = np.zeros(n_arm)
+        self._fractions = np.zeros((0, 1))
+        self._rows = np.zeros((0, 2 + n_arm))
 
     def scale_wheel_friction(self, factors: Sequence[float]) -> None:
         """Multiply the (left, right) wheels' friction by ``factors`` (a run-to-run spread, ``conditions``)."""
@@ -183,22 +207,31 @@ class PybulletRobot:
         lim = self._limits
         v_c, w_c = self.drive.set_target(v, omega)
         target = np.asarray(joints, dtype=float)
-        if target.shape != self._q_to.shape or not np.all(np.isfinite(target)):
+        if target.shape != self._q_to.shape or not all(map(math.isfinite, target.tolist())):
             target = self._q_to.copy()
         target = np.clip(target, lim.joint_lower_rad, lim.joint_upper_rad)
-        max_move = lim.joint_velocity_radps * dt_s
-        self._q_from = self._q_to
-        self._q_to = self._q_from + np.clip(target - self._q_from, -max_move, max_move)
-        n = self._config.substeps(dt_s)
-        if len(self._fractions) != n:
-            self._fractions = np.arange(1, n + 1) / n  # k / n, as Python's division rounds it
-        delta = self._q_to - self._q_from
+        if dt_s != self._period_s:
+            self._period_s = dt_s
+            self._max_move = lim.joint_velocity_radps * dt_s
+            n = self._config.substeps(dt_s)
+            self._fractions = (np.arange(1, n + 1) / n)[:, None]  # k / n, as Python's division rounds it
+            self._rows = np.zeros((n, 2 + len(self.arm_joints)))
+        q_from = self._q_from = self._q_to
+        self._q_to = q_from + np.clip(target - q_from, -self._max_move, self._max_move)
+        delta = self._q_to - q_from
         arm_speed = (delta / dt_s).tolist()
-        # the reference moves linearly from the previous target to the new one over the period
-        arm_targets = (self._q_from + self._fractions[:, None] * delta).tolist()
-        self._wheel_speeds = self._ramped_wheel_speeds(n)
-        self._targets = [[0.0, 0.0, *row] for row in arm_targets]  # the wheels' two are set by `apply`
-        self._velocities = [[*speeds, *arm_speed] for speeds in self._wheel_speeds]
+        # the arm's reference moves linearly from the previous target to the new one over the period;
+        # each row's first two (the wheels') are set by `apply`
+        rows = self._rows
+        rows[:, 2:] = q_from + self._fractions * delta
+        self._targets = rows.tolist()
+        self._wheel_speeds = speeds = self._ramped_wheel_speeds(len(rows))
+        velocities, last, row = [], None, []
+        for pair in speeds:  # runs of the same pair share one list
+            if pair is not last:
+                last, row = pair, [*pair, *arm_speed]
+            velocities.append(row)
+        self._velocities = velocities
         return v_c, w_c, self._q_to.copy()
 
     def _ramped_wheel_speeds(self, n: int) -> list[tuple[float, float]]:
@@ -252,6 +285,35 @@ class PybulletRobot:
             self._motor_position_gains,
             self._motor_velocity_gains,
             cid,
+        )
+
+    def measure(self) -> RobotMeasurement:
+        """Everything a reading takes of this robot, each PyBullet state read once (positional calls).
+
+        The same values as `true_pose`, `true_velocity`, `wheel_angles`, `joint_positions` and
+        `ee_frame` called one by one.
+        """
+        cid, body = self.client, self.body
+        com, com_orn = p.getBasePositionAndOrientation(body, cid)
+        origin, orn = p.multiplyTransforms(com, com_orn, *self._base_in_com, cid)
+        m = p.getMatrixFromQuaternion(orn)
+        pose = Pose2D(float(origin[0]), float(origin[1]), wrap_angle(math.atan2(m[3], m[0])))
+        lin, ang = p.getBaseVelocity(body, cid)
+        # as `true_velocity`: v_origin = lin + ang x (origin - com), x and y
+        r0, r1, r2 = origin[0] - com[0], origin[1] - com[1], origin[2] - com[2]
+        a0, a1, a2 = ang
+        vx = lin[0] + (a1 * r2 - a2 * r1)
+        vy = lin[1] + (a2 * r0 - a0 * r2)
+        states = p.getJointStates(body, self.motor_joints, cid)
+        # (body, link, computeLinkVelocity, computeForwardKinematics, client)
+        ee = p.getLinkState(body, self.ee_link, 0, 1, cid)[4]
+        return RobotMeasurement(
+            pose,
+            float(vx * m[0] + vy * m[3]),
+            float(a2),
+            np.array([states[0][0], states[1][0]]),
+            np.array([s[0] for s in states[2:]]),
+            np.asarray(ee, dtype=float),
         )
 
     def true_pose(self) -> Pose2D:
