@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -14,11 +14,13 @@ from methods.errors import BackendError, ConfigError
 from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 from sims.pybullet_config import PybulletConfig
 from sims.pybullet_quiet_import import p
-from sims.pybullet_recorder import PybulletRecorder
 from sims.pybullet_robot import PybulletRobot, RobotMeasurement
 from sims.pybullet_rod import PybulletRod
 from sims.pybullet_wheel_odometry import PybulletWheelOdometry
 from sims.pybullet_world import PybulletWorld
+
+if TYPE_CHECKING:
+    from sims.pybullet_recorder import PybulletRecorder
 
 #: Names of the two robots, in the order of poses, commands and readings.
 ROBOT_NAMES = ("robot1", "robot2")
@@ -148,6 +150,8 @@ class PybulletBackend:
                 f"the rod is {self._context.load_length_m:.3f} m (tolerance {cfg.reset_length_tolerance_m:.3f} m)"
             )
         if cfg.render and self._recorder is None and self._context.run_dir is not None:
+            from sims.pybullet_recorder import PybulletRecorder  # PIL: only when rendering
+
             self._recorder = PybulletRecorder(
                 self._world.client,
                 self._context.run_dir / RENDER_FILE,
@@ -284,10 +288,10 @@ class PybulletBackend:
                 pose, (v, omega) = odometry.pose, odometry.velocity
             errors.append(math.hypot(odometry.pose.x - truth.x, odometry.pose.y - truth.y))
             states.append(RobotState(pose=pose, pose_true=truth, joints=m.joints, ee_position=m.ee, v=v, omega=omega))
-        forces = self._last_forces
-        signals = {
-            "fixture_force_robot1_n": float(np.linalg.norm(forces[0])),
-            "fixture_force_robot2_n": float(np.linalg.norm(forces[1])),
+        f1, f2 = self._last_forces
+        signals = {  # |f| as np.linalg.norm computes it (sqrt of the dot), without its dispatch
+            "fixture_force_robot1_n": math.sqrt(float(f1.dot(f1))),
+            "fixture_force_robot2_n": math.sqrt(float(f2.dot(f2))),
             "rod_axial_force_n": float(self._last_tension),
             "odometry_error_robot1_m": errors[0],
             "odometry_error_robot2_m": errors[1],

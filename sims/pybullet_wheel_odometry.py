@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
 import numpy as np
 
 from methods.robot_state import Pose2D
@@ -38,7 +41,7 @@ class PybulletWheelOdometry:
         self._noise_std = float(noise_std)
         self._rng = rng
         self._pose = Pose2D(0.0, 0.0, 0.0)
-        self._ticks = np.zeros(2)
+        self._ticks = (0.0, 0.0)
         self._v = 0.0
         self._omega = 0.0
 
@@ -52,21 +55,25 @@ class PybulletWheelOdometry:
         """(v [m/s], omega [rad/s]) estimated over the last update."""
         return self._v, self._omega
 
-    def reset(self, pose: Pose2D, wheel_angles_rad: np.ndarray) -> None:
+    def reset(self, pose: Pose2D, wheel_angles_rad: Sequence[float]) -> None:
         """Start dead reckoning at ``pose`` with the encoders reading ``wheel_angles_rad`` (left, right)."""
         self._pose = pose
         self._ticks = self._read(wheel_angles_rad)
         self._v = 0.0
         self._omega = 0.0
 
-    def update(self, wheel_angles_rad: np.ndarray, dt_s: float) -> Pose2D:
+    def update(self, wheel_angles_rad: Sequence[float], dt_s: float) -> Pose2D:
         """Integrate the wheel motion since the last update over ``dt_s`` [s]; return the new estimate."""
+        # on floats, with the arithmetic the (2,) arrays had
         ticks = self._read(wheel_angles_rad)
-        increment = ticks - self._ticks
+        left = ticks[0] - self._ticks[0]
+        right = ticks[1] - self._ticks[1]
         self._ticks = ticks
         if self._noise_std > 0.0:
-            increment = increment * (1.0 + self._noise_std * self._rng.standard_normal(2))
-        left, right = self._radius * increment
+            noise = self._rng.standard_normal(2).tolist()
+            left = left * (1.0 + self._noise_std * noise[0])
+            right = right * (1.0 + self._noise_std * noise[1])
+        left, right = self._radius * left, self._radius * right
         distance = 0.5 * (left + right)
         dtheta = (right - left) / self._separation
         self._v = distance / dt_s
@@ -74,8 +81,14 @@ class PybulletWheelOdometry:
         self._pose = integrate_unicycle(self._pose, self._v, self._omega, dt_s)
         return self._pose
 
-    def _read(self, wheel_angles_rad: np.ndarray) -> np.ndarray:
-        angles = np.asarray(wheel_angles_rad, dtype=float)
-        if self._resolution > 0.0:
-            return np.floor(angles / self._resolution) * self._resolution
-        return angles.copy()
+    def _read(self, wheel_angles_rad: Sequence[float]) -> tuple[float, float]:
+        left, right = wheel_angles_rad
+        return self._tick(float(left)), self._tick(float(right))
+
+    def _tick(self, angle: float) -> float:
+        """``angle`` [rad] down to a whole number of encoder steps, as ``np.floor(angle / res) * res``."""
+        if self._resolution <= 0.0 or not math.isfinite(angle):
+            return angle
+        steps = math.floor(angle / self._resolution)
+        # np.floor keeps the sign of a zero (-0.0 stays -0.0); math.floor gives the int 0
+        return (steps if steps else math.copysign(0.0, angle)) * self._resolution
