@@ -85,6 +85,20 @@ def test_ee_positions_agree_with_the_arm_model_while_driving():
             assert state.ee_position == pytest.approx(arm.ee_world(state.pose_true, state.joints), abs=2e-3)
 
 
+def test_one_measure_reads_what_the_single_reads_give():
+    with make() as b:
+        b.reset(START, [Q0, Q0])
+        run(b, 5)
+        for robot in b.robots:
+            m = robot.measure()
+            assert m.pose == robot.true_pose()
+            assert (m.v, m.omega) == robot.true_velocity()
+            assert m.wheels.tolist() == robot.wheel_angles().tolist()
+            assert m.joints.tolist() == robot.joint_positions().tolist()
+            assert m.ee.tolist() == robot.ee_frame()[0].tolist()
+            assert m.v != 0.0 and m.omega != 0.0
+
+
 def test_reset_reports_end_effectors_too_far_apart_for_the_rod():
     with make() as b:
         first = b.reset((START[0], Pose2D(L + 0.05, 0.0, math.pi / 2)), [Q0, Q0])

@@ -153,6 +153,17 @@ def test_odometry_quantises_to_the_encoder_resolution():
     assert odo.pose.x == pytest.approx(1000 * res * 0.033)
 
 
+def test_odometry_ticks_on_floats_are_np_floor_to_the_bit():
+    res = 2 * math.pi / 4096
+    odo = _odometry(resolution=res)
+    angles = [0.0, -0.0, 0.3 * res, -0.3 * res, res, -res, 1000 * res, -1000.5 * res, 123.456, -0.001, math.inf]
+    expected = (np.floor(np.array(angles) / res) * res).tolist()
+    got = [odo._tick(a) for a in angles]
+    assert [math.copysign(1.0, x) for x in got] == [math.copysign(1.0, x) for x in expected]  # -0.0 kept
+    assert got == expected
+    assert math.isnan(odo._tick(math.nan))
+
+
 def test_odometry_noise_is_seeded():
     poses = []
     for seed in (3, 3, 4):
