@@ -279,7 +279,7 @@ def pybullet_trial(max_duration_s: float | None) -> list[Figure]:
 
     def timed_step(world) -> None:
         tic = time.thread_time()
-        p.stepSimulation(physicsClientId=world.client)
+        p.stepSimulation(world.client)  # the call PybulletWorld.step makes
         spent[0] += time.thread_time() - tic
 
     overrides = ["sim=pybullet"] + ([] if max_duration_s is None else [f"max_duration_s={max_duration_s:g}"])

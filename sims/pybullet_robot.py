@@ -209,7 +209,8 @@ class PybulletRobot:
         target = np.asarray(joints, dtype=float)
         if target.shape != self._q_to.shape or not all(map(math.isfinite, target.tolist())):
             target = self._q_to.copy()
-        target = np.clip(target, lim.joint_lower_rad, lim.joint_upper_rad)
+        # np.clip's values (its documented equivalent), without its dispatch
+        target = np.minimum(np.maximum(target, lim.joint_lower_rad), lim.joint_upper_rad)
         if dt_s != self._period_s:
             self._period_s = dt_s
             self._max_move = lim.joint_velocity_radps * dt_s
@@ -217,7 +218,7 @@ class PybulletRobot:
             self._fractions = (np.arange(1, n + 1) / n)[:, None]  # k / n, as Python's division rounds it
             self._rows = np.zeros((n, 2 + len(self.arm_joints)))
         q_from = self._q_from = self._q_to
-        self._q_to = q_from + np.clip(target - q_from, -self._max_move, self._max_move)
+        self._q_to = q_from + np.minimum(np.maximum(target - q_from, -self._max_move), self._max_move)
         delta = self._q_to - q_from
         arm_speed = (delta / dt_s).tolist()
         # the arm's reference moves linearly from the previous target to the new one over the period;
@@ -225,26 +226,28 @@ class PybulletRobot:
         rows = self._rows
         rows[:, 2:] = q_from + self._fractions * delta
         self._targets = rows.tolist()
-        self._wheel_speeds = speeds = self._ramped_wheel_speeds(len(rows))
-        velocities, last, row = [], None, []
-        for pair in speeds:  # runs of the same pair share one list
-            if pair is not last:
-                last, row = pair, [*pair, *arm_speed]
-            velocities.append(row)
-        self._velocities = velocities
+        ramp = self._ramp_wheel_speeds(len(rows))
+        held = len(rows) - len(ramp)  # the steps after the ramp's fixed point repeat its last speeds
+        self._wheel_speeds = ramp + [ramp[-1]] * held
+        velocities = [[*pair, *arm_speed] for pair in ramp]
+        self._velocities = velocities + [velocities[-1]] * held
         return v_c, w_c, self._q_to.copy()
 
-    def _ramped_wheel_speeds(self, n: int) -> list[tuple[float, float]]:
-        """The wheel speeds [rad/s] of each of the period's ``n`` physics steps, the drive's ramp advanced."""
+    def _ramp_wheel_speeds(self, n: int) -> list[tuple[float, float]]:
+        """The wheel speeds [rad/s] of the period's first physics steps, the drive's ramp advanced.
+
+        Stops at the ramp's fixed point (the reference the same to the bit twice): each of the
+        ``n`` steps not listed has the last speeds.
+        """
         drive, dt = self.drive, self._physics_dt_s
         speeds: list[tuple[float, float]] = []
         reference = drive.reference
         for _ in range(n):
             previous, reference = reference, drive.advance(dt)
             if speeds and _same_floats(previous, reference):
-                break  # the ramp has reached its fixed point: every later step repeats it
+                break  # every later step would repeat it
             speeds.append(drive.wheel_speeds(*reference))
-        return speeds + [speeds[-1]] * (n - len(speeds))
+        return speeds
 
     def apply(self, k: int) -> None:
         """Set the motors for physics step ``k`` (0-based) of the period `command` planned."""

@@ -96,7 +96,7 @@ class PybulletWorld:
 
     def step(self) -> None:
         """Advance the physics by one physics step."""
-        p.stepSimulation(physicsClientId=self.client)
+        p.stepSimulation(self.client)  # positional: the keyword costs a parse every physics step
 
     def obstacle_contacts(self) -> list[Contact]:
         """Contacts (distance <= 0) of any dynamic body with any obstacle after the last physics step."""
