@@ -102,14 +102,15 @@ class PybulletWorld:
         """Contacts (distance <= 0) of any dynamic body with any obstacle after the last physics step."""
         found: list[Contact] = []
         for body, name in self.obstacle_bodies.items():
-            for cp in p.getContactPoints(bodyA=body, physicsClientId=self.client):
+            # (bodyA, bodyB, linkIndexA, linkIndexB, client) positional: -1 and -2 are PyBullet's 'any'
+            for cp in p.getContactPoints(body, -1, -2, -2, self.client):
                 if cp[8] <= CONTACT_DISTANCE_M:
                     found.append(Contact(body=cp[2], link=cp[4], obstacle=name, distance_m=float(cp[8])))
         return found
 
     def touching(self, body_a: int, body_b: int) -> bool:
         """Whether two bodies are in contact (distance <= 0) after the last physics step."""
-        points = p.getContactPoints(bodyA=body_a, bodyB=body_b, physicsClientId=self.client)
+        points = p.getContactPoints(body_a, body_b, -2, -2, self.client)  # positional: -2 is any link
         return any(cp[8] <= CONTACT_DISTANCE_M for cp in points)
 
     def close(self) -> None:
