@@ -74,7 +74,9 @@ class PybulletBackend:
         self.config = config
         self._context = context
         self._substeps = config.substeps(self.dt_s)
-        self._world = PybulletWorld(config.physics_rate_hz, config.solver_iterations, config.gui, context.obstacles)
+        self._world = PybulletWorld(
+            config.physics_rate_hz, config.solver_iterations, config.gui, context.obstacles, config.gui or config.render
+        )
         try:
             self._robots = tuple(
                 PybulletRobot(self._world.client, context.urdf_path, context.limits, config, name)

@@ -52,13 +52,21 @@ class PybulletWorld:
         solver_iterations: Constraint-solver iterations per physics step.
         gui: Open the viewer (needs a display) instead of the headless DIRECT mode.
         obstacles: The scenario's obstacles (vertical prisms on the floor).
+        drawn: Whether anything will draw the world (the viewer or rendered frames). If not, the
+            floor's looks are left out (``plane.urdf``, and the collision plane's own, for which
+            PyBullet generates a 1024 x 1024 texture: ~8 ms); the physics is the same.
 
     Raises:
         BackendError: PyBullet could not connect (no display for the GUI).
     """
 
     def __init__(
-        self, physics_rate_hz: float, solver_iterations: int, gui: bool, obstacles: Sequence[Obstacle] = ()
+        self,
+        physics_rate_hz: float,
+        solver_iterations: int,
+        gui: bool,
+        obstacles: Sequence[Obstacle] = (),
+        drawn: bool = True,
     ) -> None:
         if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
             raise BackendError("sim.gui=true needs a display (DISPLAY is not set); use sim.render=true to record a GIF")
@@ -85,10 +93,18 @@ class PybulletWorld:
         # 200 m box, whose box-cylinder contacts cost far more than plane-cylinder ones. The URDF
         # stays for its chequered look (1 m squares), without collisions.
         floor = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid)
-        self.ground = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=floor, physicsClientId=cid)
+        look = -1  # drawn: PyBullet draws the collision plane itself
+        if not drawn:  # an invisible speck instead of the plane and its generated texture
+            look = p.createVisualShape(p.GEOM_SPHERE, radius=1e-3, rgbaColor=[0, 0, 0, 0], physicsClientId=cid)
+        self.ground = p.createMultiBody(
+            baseMass=0.0, baseCollisionShapeIndex=floor, baseVisualShapeIndex=look, physicsClientId=cid
+        )
         p.changeDynamics(self.ground, -1, lateralFriction=FLOOR_FRICTION, physicsClientId=cid)
-        self.floor_visual = p.loadURDF("plane.urdf", useFixedBase=True, physicsClientId=cid)
-        p.setCollisionFilterGroupMask(self.floor_visual, -1, 0, 0, physicsClientId=cid)
+        #: The chequered floor drawn (no collisions), None when the world is not drawn.
+        self.floor_visual: int | None = None
+        if drawn:
+            self.floor_visual = p.loadURDF("plane.urdf", useFixedBase=True, physicsClientId=cid)
+            p.setCollisionFilterGroupMask(self.floor_visual, -1, 0, 0, physicsClientId=cid)
         #: Collision body id -> obstacle name.
         self.obstacle_bodies: dict[int, str] = {}
         for obstacle in obstacles:

@@ -66,13 +66,15 @@ def commands(k: int) -> list[RobotCommand]:
     return [RobotCommand(v, omega, q1), RobotCommand(v * outer, omega, q2)]
 
 
-def drive(case: str, steps: int = 40) -> np.ndarray:
+def drive(case: str, steps: int = 40, run_dir: Path | None = None, **sim: object) -> np.ndarray:
     """(steps + 1, 2 * 15 + 5) readings: per robot pose, true pose, v, omega, joints, ee; then the signals."""
     cfg = yaml.safe_load((ROOT / "conf" / "sim" / "pybullet.yaml").read_text())
     cfg.pop("defaults")
-    cfg.update(CASES[case])
+    cfg.update(CASES[case] | sim)
     limits = robot_limits(OmegaConf.load(ROOT / "conf" / "robot" / "waffle_pi_omx.yaml"))
-    ctx = BackendContext(dt_s=DT, seed=3, arm=None, urdf_path=urdf_path(), limits=limits, load_length_m=L)
+    ctx = BackendContext(
+        dt_s=DT, seed=3, arm=None, urdf_path=urdf_path(), limits=limits, load_length_m=L, run_dir=run_dir
+    )
     rows = []
     with PybulletBackend.from_config(cfg, ctx) as b:
         reading = b.reset((Pose2D(0.0, 0.0, math.pi / 2), Pose2D(L, 0.0, math.pi / 2)), [Q0, Q0])
@@ -106,6 +108,14 @@ def _pybullet_version() -> str:
     from importlib.metadata import version
 
     return f"{version('pybullet')} api {pybullet.getAPIVersion()}"
+
+
+def test_a_drawn_world_moves_as_the_undrawn_one(tmp_path):
+    """Rendering adds the floor's look (plane.urdf, the collision plane's texture): no physics."""
+    now = drive("truth", steps=12, run_dir=tmp_path, render=True, render_width_px=40, render_height_px=30)
+    assert (tmp_path / "trial.gif").exists()
+    undrawn = drive("truth", steps=12)
+    assert now.view(np.int64).tolist() == undrawn.view(np.int64).tolist()
 
 
 if __name__ == "__main__":
