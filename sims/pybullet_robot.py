@@ -293,8 +293,8 @@ class PybulletRobot:
     def measure(self) -> RobotMeasurement:
         """Everything a reading takes of this robot, each PyBullet state read once (positional calls).
 
-        The same values as `true_pose`, `true_velocity`, `wheel_angles`, `joint_positions` and
-        `ee_frame` called one by one.
+        Its wheels, joints and end effector are what `wheel_angles`, `joint_positions` and
+        `ee_frame` read.
         """
         cid, body = self.client, self.body
         com, com_orn = p.getBasePositionAndOrientation(body, cid)
@@ -302,7 +302,7 @@ class PybulletRobot:
         m = p.getMatrixFromQuaternion(orn)
         pose = Pose2D(float(origin[0]), float(origin[1]), wrap_angle(math.atan2(m[3], m[0])))
         lin, ang = p.getBaseVelocity(body, cid)
-        # as `true_velocity`: v_origin = lin + ang x (origin - com), x and y
+        # v_origin = lin + ang x (origin - com), on floats with np.cross's arithmetic (x and y suffice)
         r0, r1, r2 = origin[0] - com[0], origin[1] - com[1], origin[2] - com[2]
         a0, a1, a2 = ang
         vx = lin[0] + (a1 * r2 - a2 * r1)
@@ -321,23 +321,12 @@ class PybulletRobot:
 
     def true_pose(self) -> Pose2D:
         """Ground-truth pose of ``base_footprint`` projected on the floor."""
-        pos, orn = self._base_frame()
-        m = p.getMatrixFromQuaternion(orn)
-        return Pose2D(float(pos[0]), float(pos[1]), wrap_angle(math.atan2(m[3], m[0])))
+        return self.measure().pose
 
     def true_velocity(self) -> tuple[float, float]:
         """Ground-truth (v [m/s] along the heading, omega [rad/s] about Z) of ``base_footprint``."""
-        cid = self.client
-        lin, ang = p.getBaseVelocity(self.body, physicsClientId=cid)
-        com, _ = p.getBasePositionAndOrientation(self.body, physicsClientId=cid)
-        origin, orn = self._base_frame()
-        # v_origin = lin + ang x (origin - com), on floats with np.cross's arithmetic (x and y suffice)
-        r0, r1, r2 = origin[0] - com[0], origin[1] - com[1], origin[2] - com[2]
-        a0, a1, a2 = ang
-        vx = lin[0] + (a1 * r2 - a2 * r1)
-        vy = lin[1] + (a2 * r0 - a0 * r2)
-        m = p.getMatrixFromQuaternion(orn)
-        return float(vx * m[0] + vy * m[3]), float(a2)
+        m = self.measure()
+        return m.v, m.omega
 
     def wheel_angles(self) -> np.ndarray:
         """(left, right) wheel joint angles in [rad]."""
@@ -353,10 +342,6 @@ class PybulletRobot:
         """World position [m] and orientation (quaternion x, y, z, w) of the end-effector link frame."""
         state = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
         return np.asarray(state[4], dtype=float), state[5]
-
-    def _base_frame(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        com_pos, com_orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        return p.multiplyTransforms(com_pos, com_orn, *self._base_in_com)
 
 
 def _same_floats(a: tuple[float, float], b: tuple[float, float]) -> bool:

@@ -91,8 +91,6 @@ def test_one_measure_reads_what_the_single_reads_give():
         run(b, 5)
         for robot in b.robots:
             m = robot.measure()
-            assert m.pose == robot.true_pose()
-            assert (m.v, m.omega) == robot.true_velocity()
             assert m.wheels.tolist() == robot.wheel_angles().tolist()
             assert m.joints.tolist() == robot.joint_positions().tolist()
             assert m.ee.tolist() == robot.ee_frame()[0].tolist()
