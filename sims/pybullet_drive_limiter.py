@@ -56,3 +56,24 @@ class PybulletDriveLimiter:
         left, right = self._drive.wheel_speeds(v, omega)
         cap = self._wheel_max
         return min(max(left, -cap), cap), min(max(right, -cap), cap)
+
+    def ramp_wheel_speeds(self, n: int, dt_s: float) -> list[tuple[float, float]]:
+        """The wheel speeds [rad/s] of the next ``n`` physics steps of ``dt_s`` [s], the ramp advanced.
+
+        The same as ``n`` times `advance` then `wheel_speeds`, but the list stops at the ramp's
+        fixed point (the reference the same to the bit twice): each step not listed repeats the
+        last speeds. The reference ends where ``n`` advances leave it.
+        """
+        speeds: list[tuple[float, float]] = []
+        reference = self._reference
+        for _ in range(n):
+            previous, reference = reference, self.advance(dt_s)
+            if speeds and _same_floats(previous, reference):
+                break  # every later step would repeat it
+            speeds.append(self.wheel_speeds(*reference))
+        return speeds
+
+
+def _same_floats(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether two pairs of floats are the same to the bit (signed zeros told apart; no NaN here)."""
+    return a == b and all(math.copysign(1.0, x) == math.copysign(1.0, y) for x, y in zip(a, b, strict=True))

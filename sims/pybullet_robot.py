@@ -226,28 +226,12 @@ class PybulletRobot:
         rows = self._rows
         rows[:, 2:] = q_from + self._fractions * delta
         self._targets = rows.tolist()
-        ramp = self._ramp_wheel_speeds(len(rows))
+        ramp = self.drive.ramp_wheel_speeds(len(rows), self._physics_dt_s)
         held = len(rows) - len(ramp)  # the steps after the ramp's fixed point repeat its last speeds
         self._wheel_speeds = ramp + [ramp[-1]] * held
         velocities = [[*pair, *arm_speed] for pair in ramp]
         self._velocities = velocities + [velocities[-1]] * held
         return v_c, w_c, self._q_to.copy()
-
-    def _ramp_wheel_speeds(self, n: int) -> list[tuple[float, float]]:
-        """The wheel speeds [rad/s] of the period's first physics steps, the drive's ramp advanced.
-
-        Stops at the ramp's fixed point (the reference the same to the bit twice): each of the
-        ``n`` steps not listed has the last speeds.
-        """
-        drive, dt = self.drive, self._physics_dt_s
-        speeds: list[tuple[float, float]] = []
-        reference = drive.reference
-        for _ in range(n):
-            previous, reference = reference, drive.advance(dt)
-            if speeds and _same_floats(previous, reference):
-                break  # every later step would repeat it
-            speeds.append(drive.wheel_speeds(*reference))
-        return speeds
 
     def apply(self, k: int) -> None:
         """Set the motors for physics step ``k`` (0-based) of the period `command` planned."""
@@ -342,8 +326,3 @@ class PybulletRobot:
         """World position [m] and orientation (quaternion x, y, z, w) of the end-effector link frame."""
         state = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
         return np.asarray(state[4], dtype=float), state[5]
-
-
-def _same_floats(a: tuple[float, float], b: tuple[float, float]) -> bool:
-    """Whether two pairs of floats are the same to the bit (signed zeros told apart; no NaN here)."""
-    return a == b and all(math.copysign(1.0, x) == math.copysign(1.0, y) for x, y in zip(a, b, strict=True))

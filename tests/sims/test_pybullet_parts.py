@@ -112,6 +112,33 @@ def test_limiter_wheel_speeds_follow_the_differential_drive_model_and_are_capped
     assert right == 8.06 and left == pytest.approx((0.26 - 1.82 * 0.1435) / 0.033)
 
 
+@pytest.mark.parametrize(
+    ("start", "target"),
+    [
+        ((0.0, 0.0), (0.2, 0.0)),
+        ((0.2, 0.3), (0.0, 0.0)),
+        ((0.1, 0.1), (0.1, 0.1)),
+        ((-0.0, 0.0), (0.0, -0.0)),
+        ((0.0, 0.0), (0.26, 1.8)),
+        ((0.05, -0.2), (0.0501, -0.2001)),
+    ],
+)
+def test_ramp_of_a_period_is_advance_step_by_step_to_the_bit(start, target):
+    stepwise, planned = (PybulletDriveLimiter(LIMITS, 8.06) for _ in range(2))
+    for limiter in (stepwise, planned):
+        limiter.set_target(*start)
+        for _ in range(200):
+            limiter.advance(0.004)  # reach start
+        limiter.set_target(*target)
+    expected = [stepwise.wheel_speeds(*stepwise.advance(0.004)) for _ in range(20)]
+    ramp = planned.ramp_wheel_speeds(20, 0.004)
+    got = ramp + [ramp[-1]] * (20 - len(ramp))
+    bits = [[math.copysign(1.0, x) for x in pair] for pair in expected]
+    assert got == expected and [[math.copysign(1.0, x) for x in pair] for pair in got] == bits
+    assert planned.reference == stepwise.reference
+    assert [math.copysign(1.0, x) for x in planned.reference] == [math.copysign(1.0, x) for x in stepwise.reference]
+
+
 def test_limiter_replaces_non_finite_commands_by_a_stop():
     drive = PybulletDriveLimiter(LIMITS, wheel_max_speed_radps=8.06)
     assert drive.set_target(float("nan"), 0.3) == (0.0, 0.0)
