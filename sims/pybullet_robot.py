@@ -53,8 +53,9 @@ class PybulletRobot:
     Loading uses the URDF's inertias (``URDF_USE_INERTIA_FROM_FILE``; PyBullet would otherwise
     recompute them from the collision shapes) and true cylinders for the wheels
     (``URDF_USE_IMPLICIT_CYLINDER``; the default convex-hull cylinder rolls on its facets and
-    rolls about 2 % too far per revolution). Wheels get ``wheel_friction``, casters
-    ``caster_friction`` (a ball caster barely resists sliding).
+    rolls about 2 % too far per revolution), without its visual shapes when nothing draws the
+    world (no ``gui``, no ``render``). Wheels get ``wheel_friction``, casters ``caster_friction``
+    (a ball caster barely resists sliding).
 
     Wheels are velocity-controlled with the wheel torque limit; (v, omega) passes through
     `PybulletDriveLimiter` every physics step. The wheel servo has integral action like the
@@ -83,6 +84,8 @@ class PybulletRobot:
         self._limits = limits
         self._config = config
         flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_IMPLICIT_CYLINDER
+        if not (config.gui or config.render):
+            flags |= p.URDF_IGNORE_VISUAL_SHAPES  # nothing draws them: ~1 ms a robot saved, the physics the same
         self.body = p.loadURDF(str(urdf_path), [0.0, 0.0, 0.0], flags=flags, physicsClientId=client)
         joints: dict[str, int] = {}
         links: dict[str, int] = {}
