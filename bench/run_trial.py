@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import operator
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -98,7 +99,8 @@ def write_series(path: Path, rows: list[dict[str, Any]]) -> None:
     names = list(rows[0])
     if any(row.keys() != rows[0].keys() for row in rows):  # pandas fills the gaps: leave it to pandas
         return _write_series_with_pandas(path, rows)
-    columns = [_numeric_column([row[name] for row in rows], np, pa) for name in names]
+    in_order = operator.itemgetter(*names) if len(names) > 1 else (lambda row: (row[names[0]],))
+    columns = [_numeric_column(list(values), np, pa) for values in zip(*map(in_order, rows), strict=True)]
     if any(c is None for c in columns):
         return _write_series_with_pandas(path, rows)
     pq.write_table(pa.Table.from_arrays(columns, names=names), path)
@@ -106,18 +108,26 @@ def write_series(path: Path, rows: list[dict[str, Any]]) -> None:
 
 
 def _numeric_column(values: list[Any], np: Any, pa: Any) -> Any:
-    """An Arrow array of ``values`` as pandas would type them (bool, int64, float64), or None for another type."""
+    """An Arrow array of ``values`` as pandas would type them (bool, int64, float64), or None for another type.
+
+    The values are told apart by the set of their types (a handful per column), which is what
+    ``isinstance`` on every value would decide, at a fraction of its cost.
+    """
     n = len(values)
-    if all(isinstance(v, bool | np.bool_) for v in values):
+    types = set(map(type, values))
+    bools = {t for t in types if issubclass(t, bool | np.bool_)}
+    if bools == types:
         bits = np.packbits(np.asarray(values, dtype=bool), bitorder="little")
         return pa.Array.from_buffers(pa.bool_(), n, [None, pa.py_buffer(bits)])
-    if any(isinstance(v, bool | np.bool_) for v in values):
+    if bools:
         return None
-    if all(isinstance(v, int | np.integer) for v in values):
+    if all(issubclass(t, int | np.integer) for t in types):
         data = np.asarray(values, dtype=np.int64)
         return pa.Array.from_buffers(pa.int64(), n, [None, pa.py_buffer(data)])
-    if all(v is None or isinstance(v, int | float | np.integer | np.floating) for v in values):
-        data = np.asarray([np.nan if v is None else v for v in values], dtype=np.float64)
+    if all(t is type(None) or issubclass(t, int | float | np.integer | np.floating) for t in types):
+        if type(None) in types:
+            values = [np.nan if v is None else v for v in values]
+        data = np.asarray(values, dtype=np.float64)
         gaps = np.isnan(data)  # pandas stores NaN as null
         valid = pa.py_buffer(np.packbits(~gaps, bitorder="little")) if gaps.any() else None
         return pa.Array.from_buffers(pa.float64(), n, [valid, pa.py_buffer(data)], null_count=int(gaps.sum()))

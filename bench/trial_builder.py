@@ -133,17 +133,29 @@ def arm_model(limits: RobotLimits):
 
 
 def reach(config: TrialConfig):
-    """The arm's reachable disc at the trajectory height (`methods.ik.reach_disc.ReachDisc`).
+    """The arm's reachable disc at the trajectory height (`methods.ik.reach_disc.ReachDisc`); cached.
+
+    The disc (about 10 ms to fit) depends only on the joint limits, the height and the margin, and
+    is immutable: the check of a sweep's points and each trial's build share one per process.
 
     Raises:
         ConfigError: ``reach_margin_m`` leaves no disc, or nothing is reachable at ``scenario.height_m``.
     """
-    from methods.ik.reach_disc import reach_disc
-
+    lim = config.limits
     try:
-        return reach_disc(arm_model(config.limits), config.height_m, config.trial.reach_margin_m)
+        return _reach_for(tuple(lim.joint_lower_rad.tolist()), tuple(lim.joint_upper_rad.tolist()),
+                          tuple(lim.joint_velocity_radps.tolist()), config.height_m, config.trial.reach_margin_m)
     except ConfigError as exc:
         raise ConfigError(_REACH_KEYS.get(exc.key, exc.key), exc.problem) from None
+
+
+@functools.cache
+def _reach_for(lower: tuple[float, ...], upper: tuple[float, ...], rate: tuple[float, ...], height_m: float,
+               margin_m: float):
+    """`reach_disc` of the arm with these limits (an error is raised again at each call, never cached)."""
+    from methods.ik.reach_disc import reach_disc
+
+    return reach_disc(_arm_for(lower, upper, rate), height_m, margin_m)
 
 
 #: `reach_disc`'s argument names -> the config keys they come from.

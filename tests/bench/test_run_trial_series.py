@@ -21,6 +21,8 @@ ROWS = [
     [dict(r, name="a") for r in ROWS],  # text: written by pandas
     [ROWS[0], {k: v for k, v in ROWS[1].items() if k != "nan"}],  # a key missing from a row: pandas fills it
     [dict(r, mixed=0.5 if i else 1) for i, r in enumerate(ROWS)],  # ints and floats in one column: float64
+    [ROWS[0], dict(reversed(ROWS[1].items()))],  # the same keys in another order: matched by name
+    [{"step": i} for i in range(3)],  # one column
 ])
 def test_the_series_reads_back_as_the_pandas_written_one(tmp_path, rows):
     ours, theirs = tmp_path / "ours.parquet", tmp_path / "theirs.parquet"
