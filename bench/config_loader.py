@@ -6,7 +6,9 @@ is nearly all the cost (0.15-0.3 s: reading and merging every YAML file and sche
 repeats it at every request: the project's pre-check, ``get_mode``, ``run``, and in a sweep the
 sweeper's ``validate_batch_is_legal`` and the launcher once per job. `ComposeOnceConfigLoader`
 keeps the merged config of each set of group choices and does only the second step per request,
-on a copy, with Hydra's own functions. Its results equal Hydra's (``tests/bench/test_config_loader.py``
+on a copy, with Hydra's own functions. Between merges, each config file is read once (every
+merge gets its own deep copy of it, as a fresh read would give), and choices that give the same
+defaults list (``method=png`` where png is the default) share one merge. Its results equal Hydra's (``tests/bench/test_config_loader.py``
 holds them equal over a corpus of command lines, errors included).
 
 Where Hydra's internals are not the ones this was written against (another minor version), the
@@ -16,6 +18,7 @@ loader composes in full as Hydra does.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -23,6 +26,7 @@ from typing import Any
 from hydra import __version__ as hydra_version
 from hydra import version
 from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra._internal.config_repository import CachingConfigRepository
 from hydra._internal.defaults_list import create_defaults_list
 from hydra.conf import ConfigSourceInfo
 from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -54,6 +58,8 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         self._merged: dict[tuple, _Merged] = {}
         self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
         self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
+        self._files: dict[tuple, dict[str, Any]] = {}  # per search path: each file as loaded, never handed out
+        self._composed: dict[tuple, DictConfig] = {}  # per defaults list: its merged config
         self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
 
     def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
@@ -75,7 +81,19 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         state = dict(self.__dict__)
         # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
         state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
+        state["_files"], state["_composed"] = {}, {}
         return state
+
+    def _parse_overrides_and_create_caching_repo(
+        self, config_name: str | None, overrides: list[str]
+    ) -> tuple[list[Override], CachingConfigRepository]:
+        """Hydra's parse and fresh repository, whose files after the search path's set-up come from `_files`."""
+        parsed = OverridesParser.create().parse_overrides(overrides=overrides)
+        repo = _SharedFilesRepository(self.repository)
+        self._process_config_searchpath(config_name, parsed, repo)  # the primary config: loaded as Hydra loads it
+        sources = tuple((s.provider, s.path, s.scheme()) for s in repo.get_sources())
+        repo.files = self._files.setdefault(sources, {})
+        return parsed, repo
 
     def _load_configuration_impl(
         self,
@@ -106,10 +124,15 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
             repo = fresh or self._parse_overrides_and_create_caching_repo(config_name, overrides)[1]
             defaults = create_defaults_list(repo=repo, config_name=config_name, overrides_list=parsed,
                                             prepend_hydra=True, skip_missing=skip_missing)
-            cfg = self._compose_config_from_defaults_list(defaults=defaults.defaults, repo=repo)
+            # other choices giving the same defaults list (a choice of the default itself): the same merge
+            same = (config_name, _searchpath_key(parsed), tuple(dataclasses.astuple(d) for d in defaults.defaults))
+            cfg = self._composed.get(same)
+            if cfg is None:
+                cfg = self._composed[same] = self._compose_config_from_defaults_list(defaults=defaults.defaults,
+                                                                                     repo=repo)
+                self.merges += 1
             merged = _Merged(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
             self._merged[(*key, skip_missing)] = merged
-            self.merges += 1
         return self._finish(copy.deepcopy(merged.cfg), merged, parsed, values, config_name)
 
     def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
@@ -141,6 +164,28 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
             overrides=task, kv_sep=dirname.kv_sep, item_sep=dirname.item_sep, exclude_keys=dirname.exclude_keys)
         cfg.hydra.job.config_name = config_name
         return cfg
+
+
+class _SharedFilesRepository(CachingConfigRepository):
+    """Hydra's caching repository for one composition, taking each file from a store shared by compositions.
+
+    Once `files` is set (after the search path is known), a file is loaded once per process and
+    search path; each composition gets its own deep copy of it, which is what loading it again
+    would give (the composition alters what it loads: defaults' parents, package headers).
+    """
+
+    def __init__(self, delegate: Any) -> None:
+        super().__init__(delegate)
+        self.files: dict[str, Any] | None = None
+
+    def load_config(self, config_path: str) -> Any:
+        key = f"config_path={config_path}"
+        if self.files is None or key in self.cache:
+            return super().load_config(config_path)
+        if key not in self.files:
+            self.files[key] = self.delegate.load_config(config_path=config_path)
+        self.cache[key] = copy.deepcopy(self.files[key])
+        return self.cache[key]
 
 
 def _split(parsed: list[Override], repo: Any) -> tuple[list[Override], list[Override]]:

@@ -21,6 +21,9 @@ CASES = [
     ["hydra.searchpath=[file:///nonexistent]"], ["method.speed_mps=0.2"], ["scenario=doorway", "planner=prm"],
     ["method=png,rrt", "seed=1"], ["seed=range(3)"], ["method=nope"], ["nokey=1"], ["method.speed_mps=abc"],
     ["sim=kinematic", "sim=pybullet"], ["hydra.run.dir=/tmp/x", "reference=exact"],
+    # the default's choice named (the same defaults list as none) and a choice that only some files differ by
+    ["sim=kinematic", "method=png"], ["sim=kinematic", "method=rrt", "seed=2"], ["conditions=lab", "sim=kinematic"],
+    ["sim=kinematic", "hydra.searchpath=[file:///nonexistent]", "method=mpc"],
 ]
 
 
@@ -62,6 +65,25 @@ def test_one_merge_serves_the_check_get_mode_and_run():
     assert loader.merges == 1
     loader.load_configuration("config", ["sim=kinematic", "method=rrt"], RunMode.RUN)
     assert loader.merges == 2
+    cfg = loader.load_configuration("config", ["sim=kinematic", "method=png"], RunMode.RUN)  # png is the default
+    assert loader.merges == 2 and cfg.hydra.runtime.choices.method == "png"
+
+
+def test_each_file_is_read_once_and_each_composition_gets_its_own_copy():
+    register_schemas()
+    path = create_config_search_path(str(CONF_DIR))
+    loader = ComposeOnceConfigLoader(path)
+    repos = [loader._parse_overrides_and_create_caching_repo("config", ["sim=kinematic"])[1] for _ in range(2)]
+    a, b = (repo.load_config("sim/kinematic") for repo in repos)
+    (files,) = loader._files.values()
+    assert list(files) == ["config_path=sim/kinematic"]  # read once, kept apart from what is handed out
+    stored = files["config_path=sim/kinematic"]
+    assert len({id(a), id(b), id(stored)}) == 3 and len({id(a.config), id(b.config), id(stored.config)}) == 3
+    assert a.defaults_list[0] is not b.defaults_list[0]  # the composition sets their parents and packages
+    hydra = ConfigLoaderImpl(path)._parse_overrides_and_create_caching_repo("config", ["sim=kinematic"])[1]
+    theirs = hydra.load_config("sim/kinematic")
+    assert (a.defaults_list, a.header, OmegaConf.to_yaml(a.config)) == (
+        theirs.defaults_list, theirs.header, OmegaConf.to_yaml(theirs.config))
 
 
 def test_a_sweep_job_composed_to_validate_is_handed_to_its_launcher_once():
