@@ -8,8 +8,9 @@ sweeper's ``validate_batch_is_legal`` and the launcher once per job. `ComposeOnc
 keeps the merged config of each set of group choices and does only the second step per request,
 on a copy, with Hydra's own functions. Between merges, each config file is read once (every
 merge gets its own deep copy of it, as a fresh read would give), and choices that give the same
-defaults list (``method=png`` where png is the default) share one merge. Its results equal Hydra's (``tests/bench/test_config_loader.py``
-holds them equal over a corpus of command lines, errors included).
+defaults list (``method=png`` where png is the default) share one merge. Its results equal
+Hydra's (``tests/bench/test_config_loader.py`` holds them equal over a corpus of command lines,
+errors included).
 
 Where Hydra's internals are not the ones this was written against (another minor version), the
 loader composes in full as Hydra does.
