@@ -2,9 +2,10 @@
 
 The worker receives ``(job number, overrides)`` over its pipe, composes the job's config with the
 sweep's config loader (each defaults list merged once per process, `bench.config_loader`), runs
-Hydra's ``run_job`` (run folder, ``.hydra/`` files, callbacks, the task) and sends back the job's
-result as plain data (`pack_return`): the composed configs hold schema classes that only a forked
-process shares, so a `JobReturn` is rebuilt on the launcher's side (`unpack_return`).
+it as Hydra's ``run_job`` does (`job_runner.run_warm_job`: run folder, ``.hydra/`` files,
+callbacks, the task) and sends back the job's result as plain data (`pack_return`): the composed
+configs hold schema classes that only a forked process shares, so a `JobReturn` is rebuilt on the
+launcher's side (`unpack_return`).
 """
 
 from __future__ import annotations
@@ -17,8 +18,10 @@ from typing import TYPE_CHECKING, Any
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.singleton import Singleton
-from hydra.core.utils import JobReturn, JobStatus, run_job, setup_globals
+from hydra.core.utils import JobReturn, JobStatus, setup_globals
 from omegaconf import DictConfig, OmegaConf, open_dict
+
+from hydra_plugins.lf_bench_launcher import job_runner
 
 if TYPE_CHECKING:
     from multiprocessing.connection import Connection
@@ -65,8 +68,7 @@ def serve(conn: Connection, others: Sequence[Connection], state: bytes | None) -
         sweep_config = None
         try:
             sweep_config = job_config(idx, overrides, hydra_context, config)
-            ret = run_job(hydra_context=hydra_context, task_function=task_function, config=sweep_config,
-                          job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
+            ret = job_runner.run_warm_job(hydra_context, task_function, sweep_config)
         except BaseException as exc:  # noqa: BLE001 - SystemExit / KeyboardInterrupt: the job stopped the worker
             code = exc.code if isinstance(exc, SystemExit) else 128 + _last_stop_signal()
             code = code if isinstance(code, int) else 1
