@@ -148,17 +148,44 @@ def pack_return(idx: int, ret: JobReturn) -> dict[str, Any]:
 
 
 def unpack_return(packed: dict[str, Any]) -> JobReturn:
-    """The `JobReturn` that `pack_return` packed."""
-    ret = JobReturn(
+    """The `JobReturn` that `pack_return` packed (its configs built when first read: `PackedJobReturn`)."""
+    ret = PackedJobReturn(
+        packed.get("cfg"), packed.get("hydra_cfg"),
         overrides=packed["overrides"],
-        cfg=OmegaConf.create(packed["cfg"]) if packed.get("cfg") is not None else None,
-        hydra_cfg=OmegaConf.create(packed["hydra_cfg"]) if packed.get("hydra_cfg") is not None else None,
         working_dir=packed.get("working_dir"),
         task_name=packed.get("task_name"),
         status=JobStatus[packed["status"]],
     )
     ret.return_value = packed["value"]
     return ret
+
+
+class PackedJobReturn(JobReturn):
+    """A `JobReturn` whose ``cfg`` and ``hydra_cfg`` are built from their plain containers when first read.
+
+    A sweeper reads a job's status and value; building both configs of every job (about 13 ms a
+    job) took CPU in the launcher's process that its workers share on a small machine.
+    """
+
+    def __init__(self, cfg: Any, hydra_cfg: Any, **fields: Any) -> None:
+        self._packed: dict[str, Any] = {}
+        self._built: dict[str, Any] = {}
+        super().__init__(**fields)  # sets cfg and hydra_cfg to None through the setters
+        self._built.clear()
+        self._packed.update(cfg=cfg, hydra_cfg=hydra_cfg)
+
+    def _config(self, name: str) -> Any:
+        if name not in self._built:
+            packed = self._packed.pop(name, None)
+            self._built[name] = None if packed is None else OmegaConf.create(packed)
+        return self._built[name]
+
+    def _set(self, name: str, value: Any) -> None:
+        self._packed.pop(name, None)
+        self._built[name] = value
+
+    cfg = property(lambda self: self._config("cfg"), lambda self, value: self._set("cfg", value))
+    hydra_cfg = property(lambda self: self._config("hydra_cfg"), lambda self, value: self._set("hydra_cfg", value))
 
 
 def died_return(idx: int, overrides: Sequence[str], exitcode: int | None) -> dict[str, Any]:

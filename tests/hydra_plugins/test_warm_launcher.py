@@ -48,6 +48,9 @@ def test_jobs_run_on_two_warm_workers_and_return_in_order(launcher, tmp_path):
     pids = {r.return_value[1] for r in rets}
     assert len(pids) == 2 and os.getpid() not in pids  # two workers, each ran several jobs
     assert [r.overrides for r in rets] == [["x=1"], ["x=4"], ["x=5"], ["x=6"], ["x=7"]]
+    assert [r.cfg.x for r in rets] == [1, 4, 5, 6, 7] and "hydra" not in rets[0].cfg  # built when read
+    assert [r.hydra_cfg.hydra.job.num for r in rets] == [0, 1, 2, 3, 4]
+    assert rets[2].hydra_cfg.hydra.runtime.output_dir == str(tmp_path / "sweep" / "2")
     assert all((tmp_path / "sweep" / str(i) / ".hydra" / "config.yaml").is_file() for i in range(5))
     again = launcher.launch([["x=8"]], initial_job_idx=5)  # a sweeper's next batch: the same warm workers
     assert again[0].return_value[1] in pids
