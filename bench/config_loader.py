@@ -34,7 +34,7 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override
 from hydra.core.utils import JobRuntime
 from hydra.types import RunMode
-from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 
 __all__ = ["ComposeOnceConfigLoader"]
 
@@ -49,6 +49,20 @@ class _Merged:
     cfg: DictConfig
     known_choices: dict[str, Any]
     sources: list[Any]
+    ready: DictConfig  #: ``cfg`` with ``hydra.runtime``'s choices and config sources set as Hydra sets them
+
+    @staticmethod
+    def of(cfg: DictConfig, known_choices: dict[str, Any], sources: list[Any]) -> _Merged:
+        """The merge ``cfg`` and its `ready` copy."""
+        ready = copy.deepcopy(cfg)
+        with read_write(ready.hydra), open_dict(ready.hydra):
+            ready.hydra.runtime.choices.update(known_choices)
+            ready.hydra.runtime.config_sources = _config_sources(sources)
+        return _Merged(cfg, known_choices, sources, ready)
+
+
+def _config_sources(sources: list[Any]) -> list[ConfigSourceInfo]:
+    return [ConfigSourceInfo(path=s.path, schema=s.scheme(), provider=s.provider) for s in sources]
 
 
 class ComposeOnceConfigLoader(ConfigLoaderImpl):
@@ -132,13 +146,21 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
                 cfg = self._composed[same] = self._compose_config_from_defaults_list(defaults=defaults.defaults,
                                                                                      repo=repo)
                 self.merges += 1
-            merged = _Merged(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
+            merged = _Merged.of(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
             self._merged[(*key, skip_missing)] = merged
-        return self._finish(copy.deepcopy(merged.cfg), merged, parsed, values, config_name)
+        # Hydra sets the choices and config sources after the value overrides: where an override may
+        # touch them, from the merge as it is (an override of them fails, or is overwritten, as in Hydra)
+        again = any(o.key_or_group in ("hydra", "hydra.runtime") or o.key_or_group.startswith("hydra.runtime.")
+                    for o in values)
+        return self._finish(copy.deepcopy(merged.cfg if again else merged.ready), merged, parsed, values,
+                            config_name, again)
 
     def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
-                config_name: str | None) -> DictConfig:
-        """The second step, as Hydra 1.3 does it: struct mode, the value overrides, the ``hydra`` bookkeeping."""
+                config_name: str | None, again: bool) -> DictConfig:
+        """The second step, as Hydra 1.3 does it: struct mode, the value overrides, the ``hydra`` bookkeeping.
+
+        ``again``: ``cfg`` is the merge as it is, not its `_Merged.ready` copy (set choices and sources here).
+        """
         OmegaConf.set_struct(cfg, True)
         OmegaConf.set_readonly(cfg.hydra, False)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
@@ -150,14 +172,15 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
                 cfg.hydra.overrides.task.append(override.input_line)
                 task.append(override)
         with open_dict(cfg.hydra):
-            cfg.hydra.runtime.choices.update(merged.known_choices)
+            if again:
+                cfg.hydra.runtime.choices.update(merged.known_choices)
             for name in cfg.hydra.job.env_copy:
                 cfg.hydra.job.env_set[name] = os.environ[name]
         cfg.hydra.runtime.version = hydra_version
         cfg.hydra.runtime.version_base = version.getbase()
         cfg.hydra.runtime.cwd = os.getcwd()
-        cfg.hydra.runtime.config_sources = [ConfigSourceInfo(path=s.path, schema=s.scheme(), provider=s.provider)
-                                            for s in merged.sources]
+        if again:
+            cfg.hydra.runtime.config_sources = _config_sources(merged.sources)
         if "name" not in cfg.hydra.job:
             cfg.hydra.job.name = JobRuntime().get("name")
         dirname = cfg.hydra.job.config.override_dirname

@@ -24,6 +24,9 @@ CASES = [
     # the default's choice named (the same defaults list as none) and a choice that only some files differ by
     ["sim=kinematic", "method=png"], ["sim=kinematic", "method=rrt", "seed=2"], ["conditions=lab", "sim=kinematic"],
     ["sim=kinematic", "hydra.searchpath=[file:///nonexistent]", "method=mpc"],
+    # Hydra's runtime bookkeeping given on the command line: Hydra sets it after the overrides
+    ["hydra.runtime.choices.method=x", "method=rrt"], ["~hydra.runtime.choices.sim"], ["hydra.runtime.cwd=/x"],
+    ["hydra.runtime.config_sources=[]"],
 ]
 
 
