@@ -85,6 +85,29 @@ def run(cfg: DictConfig) -> float | list[float]:
     return float(value) if isinstance(value, int | float) else float("inf")
 
 
+def _before_workers() -> None:
+    """In a warm launcher's process, before it forks its workers: what every job needs, loaded once.
+
+    The trial's modules, the results table's (pandas: the sweep's end needs it here anyway) and the
+    run's provenance (git and package versions, cached) are inherited by each forked worker
+    instead of loaded by each at its first trial (`hydra_plugins.lf_bench_launcher`).
+    """
+    import pyarrow.parquet  # noqa: F401 - the time series' writer
+
+    import bench.mcap_trial_sink  # noqa: F401
+    import bench.results_table  # noqa: F401
+    import bench.run_trial  # noqa: F401
+    import bench.trial_row  # noqa: F401
+    import methods.control.leader_follower_controller  # noqa: F401
+    import methods.control.whole_body_mpc_controller  # noqa: F401
+    from bench.provenance import provenance
+
+    provenance()
+
+
+run.__wrapped__.before_workers = _before_workers  # read by the warm launcher (hydra/launcher=warm)
+
+
 def _check_hardware(cfg: dict) -> int:
     """``hardware.check=true``: ping every device, print what answered, exit 0 only if all are well."""
     from bench.trial_builder import robot_limits

@@ -37,6 +37,10 @@ START_METHODS = ("auto", "fork", "forkserver", "spawn")
 class WarmLauncher(Launcher):
     """Runs a sweep's jobs on warm worker processes (settings: `config.WarmLauncherConf`).
 
+    With ``fork``, a task function that has a ``before_workers`` attribute (a callable: the
+    imports and caches every job needs) has it called once before the workers start, so that
+    they inherit what it loaded.
+
     Raises:
         ValueError: A setting out of range, its key named (``hydra.launcher.n_jobs: ...``).
     """
@@ -92,6 +96,9 @@ class WarmLauncher(Launcher):
         if self._pool is None:
             state = None
             if self.start_method == "fork":
+                before_workers = getattr(self.task_function, "before_workers", None)
+                if callable(before_workers):  # what every job loads, loaded once here and inherited
+                    before_workers()
                 worker.INHERITED[:] = [self.hydra_context, self.config, self.task_function]
             else:
                 import cloudpickle

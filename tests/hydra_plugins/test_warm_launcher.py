@@ -13,13 +13,24 @@ from hydra_plugins.lf_bench_launcher import worker
 from hydra_plugins.lf_bench_launcher.warm_launcher import WarmLauncher, check_settings
 
 
+#: What `_before_workers` loaded, in the launcher's process (and, forked, in its workers).
+LOADED = []
+
+
 def _task(cfg):
-    """x=2: the worker process dies; x=3: the task raises; else returns 10 x and the worker's pid."""
+    """x=2: the worker process dies; x=3: the task raises; else returns 10 x, the worker's pid, what it inherited."""
     if cfg.x == 2:
         os._exit(3)
     if cfg.x == 3:
         raise ValueError("job three fails")
-    return cfg.x * 10, os.getpid()
+    return cfg.x * 10, os.getpid(), list(LOADED)
+
+
+def _before_workers():
+    LOADED.append(os.getpid())
+
+
+_task.before_workers = _before_workers
 
 
 @pytest.fixture(params=["fork"])
@@ -54,6 +65,11 @@ def test_jobs_run_on_two_warm_workers_and_return_in_order(launcher, tmp_path):
     assert all((tmp_path / "sweep" / str(i) / ".hydra" / "config.yaml").is_file() for i in range(5))
     again = launcher.launch([["x=8"]], initial_job_idx=5)  # a sweeper's next batch: the same warm workers
     assert again[0].return_value[1] in pids
+    if launcher.start_method == "fork":  # loaded once, before the workers started, and inherited by each
+        assert LOADED == [os.getpid()] and all(r.return_value[2] == LOADED for r in [*rets, *again])
+    else:  # spawned workers inherit nothing: the task loads what it needs itself
+        assert not LOADED and all(r.return_value[2] == [] for r in rets)
+    LOADED.clear()
 
 
 def test_a_failing_job_and_a_dead_worker_are_results_and_the_rest_runs(launcher):
