@@ -3,9 +3,11 @@
 Hydra's basic launcher runs a sweep's jobs one after another in the sweep's process; joblib's
 runs each job in a worker that imports and composes again. Here each worker is forked from the
 sweep's process once (imports and the config loader's merged defaults lists inherited, Linux), or
-spawned once and then warm, and runs job after job (`worker_pool.WorkerPool`). Each job is run by
-Hydra's ``run_job`` as the other launchers run it, so run folders, ``.hydra/`` files, callbacks,
-sweep accounting and the results table are the same; `launch` returns Hydra `JobReturn` s.
+spawned once and then warm, and runs job after job (`worker_pool.WorkerPool`: each idle worker
+takes the next job, so trials of different lengths keep both busy). Each job is run as Hydra's
+``run_job`` runs it (`job_runner.run_warm_job`, with fewer copies of the config), so run folders,
+``.hydra/`` files, callbacks, sweep accounting and the results table are the same; `launch`
+returns Hydra `JobReturn` s.
 """
 
 from __future__ import annotations
