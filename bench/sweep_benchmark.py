@@ -6,17 +6,24 @@ sweeps produced the same trials with the same results (parallel trials must not 
 result), times ``python -m bench.report`` on the parallel sweep and prints, with the load average
 beside each sweep::
 
-    capacity    1.97x: 2 CPU burners side by side get that much more CPU than one alone
-    warm        12.4 s   30 trials (2 jobs); trials' own 19.8 s; beyond them 0.083 s a trial  load 2.1
-    sequential  22.9 s   30 trials; trials' own 19.5 s; beyond them 0.113 s a trial  load 2.3
-    capacity    1.95x after the sweeps
-    speed-up    1.85x (sequential / warm); 94% of the machine's parallel capacity meanwhile
-    report       3.9 s
+    capacity    1.14x: 2 CPU burners side by side get that much more CPU than one alone
+    warm          14.5 s   30 trials (2 jobs); trials' own 20.8 s; beyond them 0.137 s a trial; CPU 14.5 s  load 2.32
+    sequential    14.8 s   30 trials; trials' own 10.0 s; beyond them 0.163 s a trial; CPU 14.4 s  load 2.47
+    capacity    1.09x after the sweeps
+    speed-up    1.02x (sequential / warm); 92% of the machine's parallel capacity meanwhile
+    results     identical (timing metrics aside)
+    report         4.8 s   (exit 0)
+
+(2 cores shared with other work: a second process got only 1.1x the CPU of one, so no launcher
+could gain more. In the same hour, with the capacity at 1.4-1.9x, the warm sweep took 7.8 s
+against 13.4 s sequential, 1.7x.)
 
 The capacity line says how much a second process gains on this machine now: on cores shared
 with other work it can be near 1x, and no launcher gains more than it.
 "Beyond them" is the sweep's wall time less the trials' own ``wall_time_s`` (divided among the
-workers for a parallel sweep), per trial: what the harness costs around the trials.
+workers for a parallel sweep), per trial: what the harness costs around the trials. "CPU" is
+the CPU time of the sweep's processes (workers included), which other work on the machine
+changes far less than the wall time: two versions of the harness compare on it.
 ``--launcher joblib`` times Hydra's joblib launcher instead of the warm one.
 Exit status 0 when both sweeps completed (whatever the speed-up), 1 otherwise.
 """
@@ -25,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -59,6 +67,8 @@ class SweepTiming:
         own_s: The trials' own wall times (``wall_time_s``) summed [s].
         jobs: Worker processes (1 for the basic launcher).
         load: One-minute load average just before the sweep started.
+        cpu_s: CPU time of the sweep's processes (its own, its workers') [s]: unlike the wall time,
+            barely changed by other work on the machine, so two versions compare on it.
     """
 
     launcher: str
@@ -69,6 +79,7 @@ class SweepTiming:
     own_s: float = float("nan")
     jobs: int = 1
     load: float = float("nan")
+    cpu_s: float = float("nan")
 
     @property
     def beyond_s(self) -> float:
@@ -79,7 +90,8 @@ class SweepTiming:
         """One printed line: wall, trials, their own time, what is beyond it, the load."""
         jobs = f" ({self.jobs} jobs)" if self.launcher != "basic" else ""
         return (f"{label:<11} {self.wall_s:6.1f} s   {self.trials} trials{jobs}; trials' own {self.own_s:.1f} s; "
-                f"beyond them {self.beyond_s:.3f} s a trial  load {self.load:.2f}  -> {self.sweep_dir}")
+                f"beyond them {self.beyond_s:.3f} s a trial; CPU {self.cpu_s:.1f} s  load {self.load:.2f}  "
+                f"-> {self.sweep_dir}")
 
 
 def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int | None,
@@ -99,10 +111,13 @@ def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int 
         for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             env[name] = str(blas_threads)
     load = os.getloadavg()[0]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     tic = time.perf_counter()
     done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False,
                           env=env)
     wall = time.perf_counter() - tic
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)  # the sweep waited for its workers: theirs included
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     if done.returncode != 0:
         tail = done.stderr.strip().splitlines()[-3:]
         print(f"sweep_benchmark: {' '.join(command)} failed ({done.returncode}): {' / '.join(tail)}",
@@ -115,7 +130,7 @@ def run_sweep(sweep_dir: Path, *, methods: Sequence[str], seeds: int, jobs: int 
     except (ResultsError, KeyError) as exc:
         print(f"sweep_benchmark: {exc}", file=sys.stderr)
     return SweepTiming(launcher if jobs is not None else "basic", sweep_dir, wall, done.returncode, trials, own,
-                       jobs or 1, load)
+                       jobs or 1, load, cpu)
 
 
 #: A pure-Python CPU burner (about 1 s of one core): the machine's parallel capacity is measured with it.
