@@ -143,6 +143,24 @@ def test_a_bad_value_names_its_key_from_the_root_once(overrides, key):
     assert err.value.key == key
 
 
+def test_the_reach_disc_is_fitted_once_per_limits_height_and_margin():
+    from bench.trial_builder import arm_model, reach
+    from methods.ik.reach_disc import reach_disc
+
+    config = parse_config(OmegaConf.to_container(compose_config(["sim=kinematic"]), resolve=True))
+    disc = reach(config)
+    fresh = reach_disc(arm_model(config.limits), config.height_m, config.trial.reach_margin_m)
+    assert reach(config) is disc and disc.radius_m == fresh.radius_m
+    assert disc.radial_interval_m == fresh.radial_interval_m
+    assert np.array_equal(disc.center_base_xy, fresh.center_base_xy) and not disc.center_base_xy.flags.writeable
+    other = parse_config(OmegaConf.to_container(compose_config(["sim=kinematic", "reach_margin_m=0.01"]), resolve=True))
+    assert reach(other).radius_m == pytest.approx(disc.radius_m - 0.005)  # another margin: its own disc
+    for _ in range(2):  # an error is raised again, never cached
+        with pytest.raises(ConfigError) as err:
+            parse_config(OmegaConf.to_container(compose_config(["reach_margin_m=0.5"]), resolve=True))
+        assert err.value.key == "reach_margin_m"
+
+
 #: The four bugs of issue 15, each as the one line the CLI prints now.
 CLI_LINES = [
     ("sim=hardware sim.deadline_tolerance_s=-1", "error: sim.deadline_tolerance_s: must be >= 0, got -1.0"),

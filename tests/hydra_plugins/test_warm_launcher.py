@@ -12,7 +12,6 @@ from omegaconf import open_dict
 from hydra_plugins.lf_bench_launcher import worker
 from hydra_plugins.lf_bench_launcher.warm_launcher import WarmLauncher, check_settings
 
-
 #: What `_before_workers` loaded, in the launcher's process (and, forked, in its workers).
 LOADED = []
 
