@@ -6,7 +6,7 @@ is nearly all the cost (0.15-0.3 s: reading and merging every YAML file and sche
 repeats it at every request: the project's pre-check, ``get_mode``, ``run``, and in a sweep the
 sweeper's ``validate_batch_is_legal`` and the launcher once per job. `ComposeOnceConfigLoader`
 keeps the merged config of each set of group choices and does only the second step per request,
-on a copy, with Hydra's own functions. Between merges, each config file is read once (every
+on a copy, with Hydra's own functions. From the second merge on, each config file is read once (every
 merge gets its own deep copy of it, as a fresh read would give), and choices that give the same
 defaults list (``method=png`` where png is the default) share one merge. Its results equal
 Hydra's (``tests/bench/test_config_loader.py`` holds them equal over a corpus of command lines,
@@ -102,12 +102,16 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
     def _parse_overrides_and_create_caching_repo(
         self, config_name: str | None, overrides: list[str]
     ) -> tuple[list[Override], CachingConfigRepository]:
-        """Hydra's parse and fresh repository, whose files after the search path's set-up come from `_files`."""
+        """Hydra's parse and fresh repository; after the first merge, its files come from `_files`.
+
+        The first merge reads its files as Hydra does (a single run merges once: nothing to share).
+        """
         parsed = OverridesParser.create().parse_overrides(overrides=overrides)
         repo = _SharedFilesRepository(self.repository)
         self._process_config_searchpath(config_name, parsed, repo)  # the primary config: loaded as Hydra loads it
-        sources = tuple((s.provider, s.path, s.scheme()) for s in repo.get_sources())
-        repo.files = self._files.setdefault(sources, {})
+        if self.merges:
+            sources = tuple((s.provider, s.path, s.scheme()) for s in repo.get_sources())
+            repo.files = self._files.setdefault(sources, {})
         return parsed, repo
 
     def _load_configuration_impl(

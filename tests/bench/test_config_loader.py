@@ -76,6 +76,9 @@ def test_each_file_is_read_once_and_each_composition_gets_its_own_copy():
     register_schemas()
     path = create_config_search_path(str(CONF_DIR))
     loader = ComposeOnceConfigLoader(path)
+    first = loader._parse_overrides_and_create_caching_repo("config", ["sim=kinematic"])[1]
+    assert first.files is None and not loader._files  # before the first merge: Hydra's own reads
+    loader.load_configuration("config", ["sim=kinematic"], RunMode.RUN)
     repos = [loader._parse_overrides_and_create_caching_repo("config", ["sim=kinematic"])[1] for _ in range(2)]
     a, b = (repo.load_config("sim/kinematic") for repo in repos)
     (files,) = loader._files.values()
