@@ -6,8 +6,11 @@ is nearly all the cost (0.15-0.3 s: reading and merging every YAML file and sche
 repeats it at every request: the project's pre-check, ``get_mode``, ``run``, and in a sweep the
 sweeper's ``validate_batch_is_legal`` and the launcher once per job. `ComposeOnceConfigLoader`
 keeps the merged config of each set of group choices and does only the second step per request,
-on a copy, with Hydra's own functions. Its results equal Hydra's (``tests/bench/test_config_loader.py``
-holds them equal over a corpus of command lines, errors included).
+on a copy, with Hydra's own functions. From the second merge on, each config file is read once (every
+merge gets its own deep copy of it, as a fresh read would give), and choices that give the same
+defaults list (``method=png`` where png is the default) share one merge. Its results equal
+Hydra's (``tests/bench/test_config_loader.py`` holds them equal over a corpus of command lines,
+errors included).
 
 Where Hydra's internals are not the ones this was written against (another minor version), the
 loader composes in full as Hydra does.
@@ -16,6 +19,7 @@ loader composes in full as Hydra does.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -23,13 +27,14 @@ from typing import Any
 from hydra import __version__ as hydra_version
 from hydra import version
 from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra._internal.config_repository import CachingConfigRepository
 from hydra._internal.defaults_list import create_defaults_list
 from hydra.conf import ConfigSourceInfo
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override
 from hydra.core.utils import JobRuntime
 from hydra.types import RunMode
-from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 
 __all__ = ["ComposeOnceConfigLoader"]
 
@@ -44,6 +49,20 @@ class _Merged:
     cfg: DictConfig
     known_choices: dict[str, Any]
     sources: list[Any]
+    ready: DictConfig  #: ``cfg`` with ``hydra.runtime``'s choices and config sources set as Hydra sets them
+
+    @staticmethod
+    def of(cfg: DictConfig, known_choices: dict[str, Any], sources: list[Any]) -> _Merged:
+        """The merge ``cfg`` and its `ready` copy."""
+        ready = copy.deepcopy(cfg)
+        with read_write(ready.hydra), open_dict(ready.hydra):
+            ready.hydra.runtime.choices.update(known_choices)
+            ready.hydra.runtime.config_sources = _config_sources(sources)
+        return _Merged(cfg, known_choices, sources, ready)
+
+
+def _config_sources(sources: list[Any]) -> list[ConfigSourceInfo]:
+    return [ConfigSourceInfo(path=s.path, schema=s.scheme(), provider=s.provider) for s in sources]
 
 
 class ComposeOnceConfigLoader(ConfigLoaderImpl):
@@ -54,6 +73,8 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         self._merged: dict[tuple, _Merged] = {}
         self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
         self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
+        self._files: dict[tuple, dict[str, Any]] = {}  # per search path: each file as loaded, never handed out
+        self._composed: dict[tuple, DictConfig] = {}  # per defaults list: its merged config
         self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
 
     def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
@@ -75,7 +96,23 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         state = dict(self.__dict__)
         # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
         state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
+        state["_files"], state["_composed"] = {}, {}
         return state
+
+    def _parse_overrides_and_create_caching_repo(
+        self, config_name: str | None, overrides: list[str]
+    ) -> tuple[list[Override], CachingConfigRepository]:
+        """Hydra's parse and fresh repository; after the first merge, its files come from `_files`.
+
+        The first merge reads its files as Hydra does (a single run merges once: nothing to share).
+        """
+        parsed = OverridesParser.create().parse_overrides(overrides=overrides)
+        repo = _SharedFilesRepository(self.repository)
+        self._process_config_searchpath(config_name, parsed, repo)  # the primary config: loaded as Hydra loads it
+        if self.merges:
+            sources = tuple((s.provider, s.path, s.scheme()) for s in repo.get_sources())
+            repo.files = self._files.setdefault(sources, {})
+        return parsed, repo
 
     def _load_configuration_impl(
         self,
@@ -106,15 +143,28 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
             repo = fresh or self._parse_overrides_and_create_caching_repo(config_name, overrides)[1]
             defaults = create_defaults_list(repo=repo, config_name=config_name, overrides_list=parsed,
                                             prepend_hydra=True, skip_missing=skip_missing)
-            cfg = self._compose_config_from_defaults_list(defaults=defaults.defaults, repo=repo)
-            merged = _Merged(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
+            # other choices giving the same defaults list (a choice of the default itself): the same merge
+            same = (config_name, _searchpath_key(parsed), tuple(dataclasses.astuple(d) for d in defaults.defaults))
+            cfg = self._composed.get(same)
+            if cfg is None:
+                cfg = self._composed[same] = self._compose_config_from_defaults_list(defaults=defaults.defaults,
+                                                                                     repo=repo)
+                self.merges += 1
+            merged = _Merged.of(cfg, dict(defaults.overrides.known_choices), list(repo.get_sources()))
             self._merged[(*key, skip_missing)] = merged
-            self.merges += 1
-        return self._finish(copy.deepcopy(merged.cfg), merged, parsed, values, config_name)
+        # Hydra sets the choices and config sources after the value overrides: where an override may
+        # touch them, from the merge as it is (an override of them fails, or is overwritten, as in Hydra)
+        again = any(o.key_or_group in ("hydra", "hydra.runtime") or o.key_or_group.startswith("hydra.runtime.")
+                    for o in values)
+        return self._finish(copy.deepcopy(merged.cfg if again else merged.ready), merged, parsed, values,
+                            config_name, again)
 
     def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
-                config_name: str | None) -> DictConfig:
-        """The second step, as Hydra 1.3 does it: struct mode, the value overrides, the ``hydra`` bookkeeping."""
+                config_name: str | None, again: bool) -> DictConfig:
+        """The second step, as Hydra 1.3 does it: struct mode, the value overrides, the ``hydra`` bookkeeping.
+
+        ``again``: ``cfg`` is the merge as it is, not its `_Merged.ready` copy (set choices and sources here).
+        """
         OmegaConf.set_struct(cfg, True)
         OmegaConf.set_readonly(cfg.hydra, False)
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
@@ -126,14 +176,15 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
                 cfg.hydra.overrides.task.append(override.input_line)
                 task.append(override)
         with open_dict(cfg.hydra):
-            cfg.hydra.runtime.choices.update(merged.known_choices)
+            if again:
+                cfg.hydra.runtime.choices.update(merged.known_choices)
             for name in cfg.hydra.job.env_copy:
                 cfg.hydra.job.env_set[name] = os.environ[name]
         cfg.hydra.runtime.version = hydra_version
         cfg.hydra.runtime.version_base = version.getbase()
         cfg.hydra.runtime.cwd = os.getcwd()
-        cfg.hydra.runtime.config_sources = [ConfigSourceInfo(path=s.path, schema=s.scheme(), provider=s.provider)
-                                            for s in merged.sources]
+        if again:
+            cfg.hydra.runtime.config_sources = _config_sources(merged.sources)
         if "name" not in cfg.hydra.job:
             cfg.hydra.job.name = JobRuntime().get("name")
         dirname = cfg.hydra.job.config.override_dirname
@@ -141,6 +192,28 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
             overrides=task, kv_sep=dirname.kv_sep, item_sep=dirname.item_sep, exclude_keys=dirname.exclude_keys)
         cfg.hydra.job.config_name = config_name
         return cfg
+
+
+class _SharedFilesRepository(CachingConfigRepository):
+    """Hydra's caching repository for one composition, taking each file from a store shared by compositions.
+
+    Once `files` is set (after the search path is known), a file is loaded once per process and
+    search path; each composition gets its own deep copy of it, which is what loading it again
+    would give (the composition alters what it loads: defaults' parents, package headers).
+    """
+
+    def __init__(self, delegate: Any) -> None:
+        super().__init__(delegate)
+        self.files: dict[str, Any] | None = None
+
+    def load_config(self, config_path: str) -> Any:
+        key = f"config_path={config_path}"
+        if self.files is None or key in self.cache:
+            return super().load_config(config_path)
+        if key not in self.files:
+            self.files[key] = self.delegate.load_config(config_path=config_path)
+        self.cache[key] = copy.deepcopy(self.files[key])
+        return self.cache[key]
 
 
 def _split(parsed: list[Override], repo: Any) -> tuple[list[Override], list[Override]]:

@@ -3,9 +3,11 @@
 Hydra's basic launcher runs a sweep's jobs one after another in the sweep's process; joblib's
 runs each job in a worker that imports and composes again. Here each worker is forked from the
 sweep's process once (imports and the config loader's merged defaults lists inherited, Linux), or
-spawned once and then warm, and runs job after job (`worker_pool.WorkerPool`). Each job is run by
-Hydra's ``run_job`` as the other launchers run it, so run folders, ``.hydra/`` files, callbacks,
-sweep accounting and the results table are the same; `launch` returns Hydra `JobReturn` s.
+spawned once and then warm, and runs job after job (`worker_pool.WorkerPool`: each idle worker
+takes the next job, so trials of different lengths keep both busy). Each job is run as Hydra's
+``run_job`` runs it (`job_runner.run_warm_job`, with fewer copies of the config), so run folders,
+``.hydra/`` files, callbacks, sweep accounting and the results table are the same; `launch`
+returns Hydra `JobReturn` s.
 """
 
 from __future__ import annotations
@@ -36,6 +38,10 @@ START_METHODS = ("auto", "fork", "forkserver", "spawn")
 
 class WarmLauncher(Launcher):
     """Runs a sweep's jobs on warm worker processes (settings: `config.WarmLauncherConf`).
+
+    With ``fork``, a task function that has a ``before_workers`` attribute (a callable: the
+    imports and caches every job needs) has it called once before the workers start, so that
+    they inherit what it loaded.
 
     Raises:
         ValueError: A setting out of range, its key named (``hydra.launcher.n_jobs: ...``).
@@ -92,6 +98,9 @@ class WarmLauncher(Launcher):
         if self._pool is None:
             state = None
             if self.start_method == "fork":
+                before_workers = getattr(self.task_function, "before_workers", None)
+                if callable(before_workers):  # what every job loads, loaded once here and inherited
+                    before_workers()
                 worker.INHERITED[:] = [self.hydra_context, self.config, self.task_function]
             else:
                 import cloudpickle

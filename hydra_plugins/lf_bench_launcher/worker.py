@@ -2,9 +2,10 @@
 
 The worker receives ``(job number, overrides)`` over its pipe, composes the job's config with the
 sweep's config loader (each defaults list merged once per process, `bench.config_loader`), runs
-Hydra's ``run_job`` (run folder, ``.hydra/`` files, callbacks, the task) and sends back the job's
-result as plain data (`pack_return`): the composed configs hold schema classes that only a forked
-process shares, so a `JobReturn` is rebuilt on the launcher's side (`unpack_return`).
+it as Hydra's ``run_job`` does (`job_runner.run_warm_job`: run folder, ``.hydra/`` files,
+callbacks, the task) and sends back the job's result as plain data (`pack_return`): the composed
+configs hold schema classes that only a forked process shares, so a `JobReturn` is rebuilt on the
+launcher's side (`unpack_return`).
 """
 
 from __future__ import annotations
@@ -17,8 +18,10 @@ from typing import TYPE_CHECKING, Any
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.singleton import Singleton
-from hydra.core.utils import JobReturn, JobStatus, run_job, setup_globals
+from hydra.core.utils import JobReturn, JobStatus, setup_globals
 from omegaconf import DictConfig, OmegaConf, open_dict
+
+from hydra_plugins.lf_bench_launcher import job_runner
 
 if TYPE_CHECKING:
     from multiprocessing.connection import Connection
@@ -65,8 +68,7 @@ def serve(conn: Connection, others: Sequence[Connection], state: bytes | None) -
         sweep_config = None
         try:
             sweep_config = job_config(idx, overrides, hydra_context, config)
-            ret = run_job(hydra_context=hydra_context, task_function=task_function, config=sweep_config,
-                          job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
+            ret = job_runner.run_warm_job(hydra_context, task_function, sweep_config)
         except BaseException as exc:  # noqa: BLE001 - SystemExit / KeyboardInterrupt: the job stopped the worker
             code = exc.code if isinstance(exc, SystemExit) else 128 + _last_stop_signal()
             code = code if isinstance(code, int) else 1
@@ -146,17 +148,44 @@ def pack_return(idx: int, ret: JobReturn) -> dict[str, Any]:
 
 
 def unpack_return(packed: dict[str, Any]) -> JobReturn:
-    """The `JobReturn` that `pack_return` packed."""
-    ret = JobReturn(
+    """The `JobReturn` that `pack_return` packed (its configs built when first read: `PackedJobReturn`)."""
+    ret = PackedJobReturn(
+        packed.get("cfg"), packed.get("hydra_cfg"),
         overrides=packed["overrides"],
-        cfg=OmegaConf.create(packed["cfg"]) if packed.get("cfg") is not None else None,
-        hydra_cfg=OmegaConf.create(packed["hydra_cfg"]) if packed.get("hydra_cfg") is not None else None,
         working_dir=packed.get("working_dir"),
         task_name=packed.get("task_name"),
         status=JobStatus[packed["status"]],
     )
     ret.return_value = packed["value"]
     return ret
+
+
+class PackedJobReturn(JobReturn):
+    """A `JobReturn` whose ``cfg`` and ``hydra_cfg`` are built from their plain containers when first read.
+
+    A sweeper reads a job's status and value; building both configs of every job (about 13 ms a
+    job) took CPU in the launcher's process that its workers share on a small machine.
+    """
+
+    def __init__(self, cfg: Any, hydra_cfg: Any, **fields: Any) -> None:
+        self._packed: dict[str, Any] = {}
+        self._built: dict[str, Any] = {}
+        super().__init__(**fields)  # sets cfg and hydra_cfg to None through the setters
+        self._built.clear()
+        self._packed.update(cfg=cfg, hydra_cfg=hydra_cfg)
+
+    def _config(self, name: str) -> Any:
+        if name not in self._built:
+            packed = self._packed.pop(name, None)
+            self._built[name] = None if packed is None else OmegaConf.create(packed)
+        return self._built[name]
+
+    def _set(self, name: str, value: Any) -> None:
+        self._packed.pop(name, None)
+        self._built[name] = value
+
+    cfg = property(lambda self: self._config("cfg"), lambda self, value: self._set("cfg", value))
+    hydra_cfg = property(lambda self: self._config("hydra_cfg"), lambda self, value: self._set("hydra_cfg", value))
 
 
 def died_return(idx: int, overrides: Sequence[str], exitcode: int | None) -> dict[str, Any]:
