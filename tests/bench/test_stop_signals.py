@@ -11,8 +11,8 @@ import pytest
 
 pytestmark = pytest.mark.integration
 
-#: A sweep whose pre-check composes ~100 points: seconds in which nothing has started yet.
-LONG_PRE_CHECK = ["-m", "seed=range(100)", "method=png,rrt", "sim=kinematic"]
+#: A sweep whose pre-check composes 600 points: about 11 s at load 2 (200 took 4 s) before any trial starts.
+LONG_PRE_CHECK = ["-m", "seed=range(300)", "method=png,rrt", "sim=kinematic"]
 
 
 def _ignoring_sigint() -> None:
