@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -105,32 +106,37 @@ class StepRecord:
             "control_time_s": self.control_time_s,
         }
         for name, r in zip(ROBOTS, self.robots, strict=True):
-            row |= {
-                f"{name}_x_m": r.pose.x,
-                f"{name}_y_m": r.pose.y,
-                f"{name}_theta_rad": r.pose.theta,
-                f"{name}_x_true_m": r.pose_true.x,
-                f"{name}_y_true_m": r.pose_true.y,
-                f"{name}_theta_true_rad": r.pose_true.theta,
-                f"{name}_v_cmd_mps": r.v_cmd,
-                f"{name}_omega_cmd_radps": r.omega_cmd,
-                f"{name}_v_mps": r.v_measured,
-                f"{name}_omega_radps": r.omega_measured,
-                f"{name}_target_index": r.target_index,
-                f"{name}_stopped": r.stopped,
-                f"{name}_is_leader": r.is_leader,
-                f"{name}_tracking_error_m": r.tracking_error_m,
-            }
-            for i in range(len(r.joints)):
-                row[f"{name}_q{i + 1}_rad"] = float(r.joints[i])
-                row[f"{name}_q{i + 1}_cmd_rad"] = float(r.joints_cmd[i])
-            for axis, value, desired in zip("xyz", r.ee, r.ee_desired, strict=True):
-                row[f"{name}_ee_{axis}_m"] = float(value)
-                row[f"{name}_ee_desired_{axis}_m"] = float(desired)
+            keys = _robot_columns(name, len(r.joints))
+            values = [
+                r.pose.x, r.pose.y, r.pose.theta, r.pose_true.x, r.pose_true.y, r.pose_true.theta,
+                r.v_cmd, r.omega_cmd, r.v_measured, r.omega_measured, r.target_index, r.stopped, r.is_leader,
+                r.tracking_error_m,
+            ]
+            # tolist(): the same Python floats as float() of each element, without a call per element
+            for q, q_cmd in zip(r.joints.tolist(), r.joints_cmd.tolist(), strict=True):
+                values += (q, q_cmd)
+            for value, desired in zip(r.ee.tolist(), r.ee_desired.tolist(), strict=True):
+                values += (value, desired)
+            row.update(zip(keys, values, strict=True))
             if r.ee_reference is not None:
-                for axis, value in zip("xyz", r.ee_reference, strict=True):
-                    row[f"{name}_ee_reference_{axis}_m"] = float(value)
-                row[f"{name}_reference_error_m"] = r.reference_error_m
-        for key, value in self.signals.items():
-            row[key] = value
+                row.update(zip(_reference_columns(name), [*r.ee_reference.tolist(), r.reference_error_m], strict=True))
+        row.update(self.signals)
         return row
+
+
+@functools.cache
+def _robot_columns(name: str, n_joints: int) -> tuple[str, ...]:
+    """One robot's columns of `StepRecord.to_row` (before the reference's), in their order."""
+    scalars = (
+        "x_m", "y_m", "theta_rad", "x_true_m", "y_true_m", "theta_true_rad", "v_cmd_mps", "omega_cmd_radps",
+        "v_mps", "omega_radps", "target_index", "stopped", "is_leader", "tracking_error_m",
+    )
+    joints = [f"q{i + 1}{kind}_rad" for i in range(n_joints) for kind in ("", "_cmd")]
+    ee = [f"ee{kind}_{axis}_m" for axis in "xyz" for kind in ("", "_desired")]
+    return tuple(f"{name}_{column}" for column in (*scalars, *joints, *ee))
+
+
+@functools.cache
+def _reference_columns(name: str) -> tuple[str, ...]:
+    """One robot's reference columns: r(t) per axis, then the distance to it."""
+    return (*(f"{name}_ee_reference_{axis}_m" for axis in "xyz"), f"{name}_reference_error_m")
