@@ -93,6 +93,7 @@ class ConditionedBackend:
         self._belief_sq = 0.0
         self._pose_err_max = 0.0
         self._n = 0
+        self._gap = np.empty(3)
 
     def reset(self, poses, joints) -> StepResult:
         """Reset the backend, the sensors and the delay line (it starts full of stop commands)."""
@@ -128,22 +129,24 @@ class ConditionedBackend:
         self.close()
 
     def _sense(self, reading: StepResult, first: bool = False) -> StepResult:
-        (state0, state1), time_s = reading.robots, reading.time_s
+        state0, state1 = reading.robots
+        time_s = reading.time_s
+        sensor0, sensor1 = self._sensors
         if first:
-            pose0, pose1 = self._sensors[0].reset(time_s, state0.pose), self._sensors[1].reset(time_s, state1.pose)
+            pose0, pose1 = sensor0.reset(time_s, state0.pose), sensor1.reset(time_s, state1.pose)
         else:
-            pose0, pose1 = self._sensors[0].measure(time_s, state0.pose), self._sensors[1].measure(time_s, state1.pose)
+            pose0, pose1 = sensor0.measure(time_s, state0.pose), sensor1.measure(time_s, state1.pose)
         x0, y0, z0 = self._believed_ee(state0, pose0)
         x1, y1, z1 = self._believed_ee(state1, pose1)
-        gap = np.array((x0 - x1, y0 - y1, z0 - z1))
-        belief_error = math.sqrt(gap.dot(gap)) - self._load_length_m  # np.linalg.norm's own sum
+        gap = self._gap  # np.linalg.norm's own sum (BLAS's dot), on a buffer rather than a new array
+        gap[0], gap[1], gap[2] = x0 - x1, y0 - y1, z0 - z1
+        belief_error = math.sqrt(gap.dot(gap)) - self._load_length_m
         if not first:
             if abs(belief_error) > self._belief_max:
                 self._belief_max = abs(belief_error)
             self._belief_sq += belief_error * belief_error
             self._n += 1
-        signals = dict(reading.signals)
-        signals["believed_load_length_error_m"] = belief_error
+        signals = {**reading.signals, "believed_load_length_error_m": belief_error}
         robots = (
             RobotState(pose0, state0.pose_true, state0.joints, state0.ee_position, state0.v, state0.omega),
             RobotState(pose1, state1.pose_true, state1.joints, state1.ee_position, state1.v, state1.omega),
@@ -158,16 +161,16 @@ class ConditionedBackend:
         (the same operations in the same order).
         """
         true = state.pose_true
-        tx, ty = true.x, true.y
-        px, py = pose.x, pose.y
+        tx, ty, tt = true.x, true.y, true.theta
+        px, py, pt = pose.x, pose.y, pose.theta
         miss = math.hypot(px - tx, py - ty)
         if miss > self._pose_err_max:
             self._pose_err_max = miss
         ex, ey, ez = state.ee_position.tolist()
-        c, s = math.cos(true.theta), math.sin(true.theta)
+        c, s = math.cos(tt), math.sin(tt)
         dx, dy = ex - tx, ey - ty
         bx, by = c * dx + s * dy, -s * dx + c * dy
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        c, s = math.cos(pt), math.sin(pt)
         return px + c * bx - s * by, py + s * bx + c * by, ez
 
 

@@ -43,6 +43,10 @@ from methods.sync.sync_policy import SyncDecision
 
 Payload = TypeVar("Payload")
 
+#: Builds a NamedTuple from a tuple of its fields in one C call (``LinkView(...)`` runs a Python ``__new__``):
+#: the views are built every period.
+_new_tuple = tuple.__new__
+
 
 class LinkView(NamedTuple, Generic[Payload]):
     """What one robot knows of the other at a moment.
@@ -87,7 +91,12 @@ class LeaderFollowerLink:
         self.downlink: LinkChannel[LeaderMessage] = LinkChannel(*latency, self.medium, down)
         self.uplink: LinkChannel[FollowerStatus] = LinkChannel(*latency, self.medium, up)
         self.hold_periods = int(math.floor(levels.link_timeout_s / self.dt_s + 1e-9))
+        self._interval_s = levels.link_interval_s
+        self._slack_s = 0.5 * self.dt_s  # half a period of slack against round-off in the send times
+        self._wait_s = levels.link_wait_s
+        # per side (0 leader, 1 follower): when its next message is due, and that time less the slack [s]
         self._next_send = [0.0, 0.0]
+        self._due_s = [-self._slack_s, -self._slack_s]
         self._status_seq = -1
         self._quiet = 0
         self.max_age_s = 0.0
@@ -100,7 +109,8 @@ class LeaderFollowerLink:
     # -- the leader's side ----------------------------------------------------------------------
     def leader_sends(self, time_s: float, message: LeaderMessage) -> None:
         """The leader's message of the period starting at ``time_s`` [s] (sent if one is due)."""
-        if self._due(0, time_s):
+        if time_s >= self._due_s[0]:
+            self._sent(0, time_s)
             self.downlink.send(time_s, message)
 
     def leader_view(self, time_s: float) -> LinkView[FollowerStatus]:
@@ -110,42 +120,49 @@ class LeaderFollowerLink:
         however late it was sent); ``stale`` also when the follower reports that it has missed the
         leader's messages for more than N periods, or that it holds.
         """
-        held = self.uplink.newest(time_s + self.levels.link_wait_s)
+        uplink = self.uplink
+        seq = uplink.receive(time_s + self._wait_s)
         n = self.hold_periods
-        if held is None:
-            return LinkView(None, math.inf, n + 1, True)
-        if held.seq != self._status_seq:
-            self._status_seq, self._quiet = held.seq, 0
+        if seq < 0:
+            return _new_tuple(LinkView, (None, math.inf, n + 1, True))
+        if seq != self._status_seq:
+            self._status_seq, self._quiet = seq, 0
         else:
             self._quiet += 1
-        status = held.payload
-        lag = status.step - status.acknowledged_step if status.acknowledged_step >= 0 else n + 1
+        status: FollowerStatus = uplink.newest_payload  # type: ignore[assignment]
+        acknowledged = status.acknowledged_step
+        lag = status.step - acknowledged if acknowledged >= 0 else n + 1
         if lag > 0:
             lag += 1  # the status is a period old: a follower still missing messages is one period further
-        if status.holding:
-            lag = max(lag, n + 1)
-        stale = self._quiet > n or lag > n
-        periods = max(self._quiet, lag if stale else 0)
-        return LinkView(status, max(0.0, time_s - held.sent_s), periods, stale)
+        if status.holding and lag <= n:
+            lag = n + 1
+        quiet = self._quiet
+        stale = quiet > n or lag > n
+        periods = (lag if lag > quiet else quiet) if stale else quiet  # max(quiet, lag if stale else 0)
+        age = time_s - uplink.newest_sent_s
+        return _new_tuple(LinkView, (status, age if age > 0.0 else 0.0, periods, stale))
 
     # -- the follower's side --------------------------------------------------------------------
     def follower_view(self, time_s: float) -> LinkView[LeaderMessage]:
         """The leader's newest message as the follower holds it when solving at ``time_s`` [s]."""
-        held = self.downlink.newest(time_s + self.levels.link_wait_s)
-        if held is None:
-            return LinkView(None, math.inf, self.hold_periods + 1, True)
-        age = max(0.0, time_s - held.sent_s)
+        downlink = self.downlink
+        if downlink.receive(time_s + self._wait_s) < 0:
+            return _new_tuple(LinkView, (None, math.inf, self.hold_periods + 1, True))
+        age = time_s - downlink.newest_sent_s
+        if age <= 0.0:
+            return _new_tuple(LinkView, (downlink.newest_payload, 0.0, 0, False))
         periods = int(round(age / self.dt_s))
         stale = periods > self.hold_periods
         if age > self.max_age_s:
             self.max_age_s = age
         if periods > 0 and not stale:
             self.predicted_steps += 1
-        return LinkView(held.payload, age, periods, stale)
+        return _new_tuple(LinkView, (downlink.newest_payload, age, periods, stale))
 
     def follower_reports(self, time_s: float, status: FollowerStatus) -> None:
         """The follower's status after the period, sent at ``time_s`` [s] if one is due."""
-        if self._due(1, time_s):
+        if time_s >= self._due_s[1]:
+            self._sent(1, time_s)
             self.uplink.send(time_s, status)
 
     # -- holds ----------------------------------------------------------------------------------
@@ -184,11 +201,11 @@ class LeaderFollowerLink:
             "link_longest_hold_s": self.longest_hold_s,
         }
 
-    def _due(self, side: int, time_s: float) -> bool:
-        if time_s < self._next_send[side] - 0.5 * self.dt_s:
-            return False
-        self._next_send[side] = max(self._next_send[side] + self.levels.link_interval_s, time_s)
-        return True
+    def _sent(self, side: int, time_s: float) -> None:
+        """Side ``side`` sends at ``time_s`` [s]: its next message is due an interval later (or now, if late)."""
+        due = self._next_send[side] + self._interval_s
+        self._next_send[side] = due = due if due > time_s else time_s  # max(due, time_s)
+        self._due_s[side] = due - self._slack_s
 
 
 def hold_decision(decision: SyncDecision) -> SyncDecision:
@@ -226,7 +243,8 @@ def follower_input(view: LinkView[LeaderMessage], leader: int, dt_s: float, hold
     """
     message = view.message
     if message is None or message.leader != leader:
-        return FollowerInput(None, None, True, -1 if message is None else message.step)
+        return _new_tuple(FollowerInput, (None, None, True, -1 if message is None else message.step))
     # the leader repeats its command through N periods of doubt, then stands
-    periods = min(view.periods, hold_periods)
-    return FollowerInput(message.decision, leader_ee_ahead(message, periods, dt_s), view.stale, message.step)
+    periods = view.periods
+    ee = message.ee_world if periods <= 0 else leader_ee_ahead(message, min(periods, hold_periods), dt_s)
+    return _new_tuple(FollowerInput, (message.decision, ee, view.stale, message.step))

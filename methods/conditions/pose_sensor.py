@@ -42,10 +42,15 @@ class PoseSensor:
         self._has_bias = any(self._bias_sigma)
         self._has_noise = any(self._sigma)
         self._holds = levels.pose_between_samples == "hold"
+        self._interval_s = levels.pose_interval_s
+        self._slack_s = 0.5 * self.dt_s  # half a period of slack against round-off in time_s
         self._normals: list[float] = []
         self._next_normal = 0
-        self._decay = (-1.0, 0.0, 0.0)  # (interval [s], its decay factor, its innovation gain)
+        # the bias's decay over the last interval [s]: its factor, and the innovation gains on x, y and heading
+        self._decay_s = -1.0
+        self._decay = (0.0, 0.0, 0.0)
         self._next_sample_s = 0.0
+        self._due_s = -math.inf  # when the next sample is due: its time less the slack
         self._last_sample_s = 0.0
         self._sample: Pose2D | None = None
         self._pose_at_sample: Pose2D | None = None
@@ -62,6 +67,7 @@ class PoseSensor:
         self._sample = None
         self.samples = 0
         self._next_sample_s = time_s
+        self._due_s = -math.inf
         self._last_sample_s = time_s
         return self.measure(time_s, pose)
 
@@ -69,9 +75,8 @@ class PoseSensor:
         """The pose the controllers see at ``time_s`` [s] when the backend reports ``pose``."""
         if self.ideal:
             return pose
-        # a sample is due when its time has come (half a period of slack against round-off in time_s)
-        if self._sample is None or time_s >= self._next_sample_s - 0.5 * self.dt_s:
-            self._take_sample(time_s, pose)
+        if time_s >= self._due_s:
+            return self._take_sample(time_s, pose)
         sample, at_sample = self._sample, self._pose_at_sample
         if self._holds or pose is at_sample:
             return sample  # type: ignore[return-value]
@@ -82,21 +87,23 @@ class PoseSensor:
         """The bias now (x [m], y [m], heading [rad])."""
         return np.array(self._bias)
 
-    def _take_sample(self, time_s: float, pose: Pose2D) -> None:
+    def _take_sample(self, time_s: float, pose: Pose2D) -> Pose2D:
+        """A new sample at ``time_s`` [s] of the backend's ``pose`` (bias moved on, then white noise); returned."""
         elapsed = time_s - self._last_sample_s
         bx, by, bt = self._bias
         normals, i = self._normals, self._next_normal
         if self._has_bias and elapsed > 0.0:
-            if elapsed != self._decay[0]:  # the same interval as the last sample's: the same factors
+            if elapsed != self._decay_s:  # the same interval as the last sample's: the same factors
                 a = math.exp(-elapsed / self.levels.bias_time_constant_s)
-                self._decay = (elapsed, a, math.sqrt(1.0 - a * a))
-            _, a, gain = self._decay
+                gain = math.sqrt(1.0 - a * a)
+                self._decay_s = elapsed
+                self._decay = (a, gain * self._bias_sigma[0], gain * self._bias_sigma[2])
+            a, gain_p, gain_h = self._decay
             if i + 3 > len(normals):
                 normals, i = self._refill()
-            n0, n1, n2 = normals[i], normals[i + 1], normals[i + 2]
+            bx, by = a * bx + gain_p * normals[i], a * by + gain_p * normals[i + 1]
+            bt = a * bt + gain_h * normals[i + 2]
             i += 3
-            sp, sh = self._bias_sigma[0], self._bias_sigma[2]
-            bx, by, bt = a * bx + gain * sp * n0, a * by + gain * sp * n1, a * bt + gain * sh * n2
             self._bias = (bx, by, bt)
         if self._has_noise:
             if i + 3 > len(normals):
@@ -105,11 +112,15 @@ class PoseSensor:
             bx, by, bt = bx + sx * normals[i], by + sy * normals[i + 1], bt + st * normals[i + 2]
             i += 3
         self._next_normal = i
-        self._sample = Pose2D(pose.x + bx, pose.y + by, wrap_angle(pose.theta + bt))
+        heading = math.remainder(pose.theta + bt, _TWO_PI)  # wrap_angle, inlined
+        sample = self._sample = Pose2D(pose.x + bx, pose.y + by, math.pi if heading == -math.pi else heading)
         self._pose_at_sample = pose
         self._last_sample_s = time_s
-        self._next_sample_s = max(self._next_sample_s + self.levels.pose_interval_s, time_s)
+        due = self._next_sample_s + self._interval_s
+        self._next_sample_s = due = due if due > time_s else time_s  # max(due, time_s)
+        self._due_s = due - self._slack_s
         self.samples += 1
+        return sample
 
     def _refill(self) -> tuple[list[float], int]:
         """A new block of standard normals from the stream (`_draw`'s, inlined in `_take_sample`)."""
@@ -127,6 +138,8 @@ class PoseSensor:
 
 #: Normals drawn from the stream at a time (a multiple of 3: none is left over between blocks).
 _BLOCK = 3 * 256
+#: One turn [rad], as `wrap_angle` takes it.
+_TWO_PI = 2.0 * math.pi
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:

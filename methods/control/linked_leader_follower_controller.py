@@ -16,8 +16,11 @@ import numpy as np
 
 from methods.conditions import FollowerStatus, LeaderMessage, follower_input, hold_decision
 from methods.control.leader_follower_controller import LeaderFollowerController
-from methods.control.trial_controller import Observation
+from methods.control.trial_controller import Observation, RobotObservation
 from methods.robot_state import RobotCommand
+
+#: Builds a NamedTuple (the link's messages) from a tuple of its fields in one C call, without its Python ``__new__``.
+_new_tuple = tuple.__new__
 
 
 class LinkedLeaderFollowerController(LeaderFollowerController):
@@ -44,42 +47,51 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
     def commands(self, observation: Observation) -> list[RobotCommand]:
         """The leader solves and sends; the follower uses what it has."""
         link, dt, t = self.link, self.dt_s, self._now
-        new_leader = self.selector.leader_index(self.decision.targets)
+        decision = self.decision
+        new_leader = self.selector.leader_index(decision.targets)
         if new_leader != self.leader:
             self.role_switches += 1
             self.events.add(t, "info", f"leader role passes to robot{new_leader + 1}")
             self.leader = new_leader
-        lead_i, follow_i = self.leader, 1 - self.leader
-        robots = observation.robots
-        vel: list[tuple[float, float]] = [(0.0, 0.0), (0.0, 0.0)]
+        lead_i = new_leader
+        follow_i = 1 - lead_i
+        r, f = observation.robots[lead_i], observation.robots[follow_i]
+        doubt = self._leader_doubt
+        if doubt == 0:
+            vel_l = self._base_velocity(lead_i, r, decision)
+        elif doubt <= link.hold_periods:
+            vel_l = self._leader_velocity  # doubt: repeat the last command, as the follower assumes
+        else:
+            vel_l = (0.0, 0.0)
+        pose_l = self.drive.predict(r.pose, (r.v, r.omega), vel_l, dt, self.drives_ramp)
         lead = None
-        if self._leader_doubt == 0:
-            vel[lead_i] = self._base_velocity(lead_i, observation, self.decision)
-        elif self._leader_doubt <= link.hold_periods:
-            vel[lead_i] = self._leader_velocity  # doubt: repeat the last command, as the follower assumes
-        r = robots[lead_i]
-        pose_l = self.drive.predict(r.pose, (r.v, r.omega), vel[lead_i], dt, self.drives_ramp)
-        if self._leader_doubt == 0:
+        if doubt == 0:
             lead = self.lf.solver.solve_leader(pose_l.to_base(self._desired_ee(lead_i, pose_l)), r.joints, dt)
             q_l, ee_l = lead.q, pose_l.to_world(lead.position)
         else:
             q_l = self.joints_cmd[lead_i]  # the arm held where it was sent (doubt and hold)
             ee_l = self.arm.ee_world(pose_l, q_l)
-        self._leader_velocity = vel[lead_i]
-        link.leader_sends(t, LeaderMessage(self._step, lead_i, pose_l, ee_l, *vel[lead_i], self.decision))
+        self._leader_velocity = vel_l
+        v_l, w_l = vel_l
+        link.leader_sends(t, _new_tuple(LeaderMessage, (self._step, lead_i, pose_l, ee_l, v_l, w_l, decision)))
         got = follower_input(link.follower_view(t), lead_i, dt, link.hold_periods)
-        if got.holding and not self._follower_said[1]:
-            self.events.add(t, "warning", f"link: robot{follow_i + 1} holds, no recent message from robot{lead_i + 1}")
-        elif self._follower_said[1] and not got.holding:
-            self.events.add(t, "info", f"link: robot{follow_i + 1} hears robot{lead_i + 1} again")
-        self._follower_said = (got.acknowledged_step, got.holding)
-        f = robots[follow_i]
-        if got.decision is None or got.leader_ee_world is None:
+        holding, was_holding = got.holding, self._follower_said[1]
+        if holding != was_holding:
+            robot, other = follow_i + 1, lead_i + 1
+            if holding:
+                self.events.add(t, "warning", f"link: robot{robot} holds, no recent message from robot{other}")
+            else:
+                self.events.add(t, "info", f"link: robot{robot} hears robot{other} again")
+        self._follower_said = (got.acknowledged_step, holding)
+        heard = got.decision
+        v_f = w_f = 0.0
+        if heard is None or got.leader_ee_world is None:
             joints_f, follow = self.joints_cmd[follow_i], None  # never heard the leader: stand, arm where it was sent
         else:
-            vel[follow_i] = (0.0, 0.0) if got.holding else self._base_velocity(follow_i, observation, got.decision)
-            pose_f = self.drive.predict(f.pose, (f.v, f.omega), vel[follow_i], dt, self.drives_ramp)
-            goal_f = self._desired_ee(follow_i, pose_f, got.decision)
+            if not holding:
+                v_f, w_f = self._base_velocity(follow_i, f, heard)
+            pose_f = self.drive.predict(f.pose, (f.v, f.omega), (v_f, w_f), dt, self.drives_ramp)
+            goal_f = self._desired_ee(follow_i, pose_f, heard)
             follow = self.lf.follower_solver.solve_follower(
                 pose_f.to_base(goal_f), pose_f.to_base(got.leader_ee_world), self.load_length_m, f.joints, dt
             )
@@ -91,7 +103,6 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         time_l = lead.solve_time_s if lead is not None else math.nan
         time_f = follow.solve_time_s if follow is not None else math.nan
         self._commanded = True
-        (v_l, w_l), (v_f, w_f) = vel[lead_i], vel[follow_i]
         if lead_i == 0:
             self.ik_time, self.joints_cmd = (time_l, time_f), (q_l, joints_f)
             return [RobotCommand(v_l, w_l, q_l), RobotCommand(v_f, w_f, joints_f)]
@@ -105,29 +116,31 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
 
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The follower reports; the leader decides from what reached it, or waits (a hold)."""
-        self._now = observation.time_s  # the link's clock (the controllers' observation may be carried ahead)
+        t = self._now = observation.time_s  # the link's clock (the controllers' observation may be carried ahead)
         self._commanded = False
         if first:
             return
-        link, t = self.link, observation.time_s
-        lead_i, follow_i = self.leader, 1 - self.leader
+        link = self.link
+        lead_i = self.leader
         ack, holding = self._follower_said
-        pose_f = observation.robots[follow_i].pose
-        link.follower_reports(t, FollowerStatus(self._step, (pose_f.x, pose_f.y), ack, holding))
+        robots = observation.robots
+        pose_f = robots[1 - lead_i].pose
+        link.follower_reports(t, _new_tuple(FollowerStatus, (self._step, (pose_f.x, pose_f.y), ack, holding)))
         self._step += 1
         view = link.leader_view(t)
+        stale = view.stale
         self._leader_doubt = view.periods
-        hold_s = link.note_hold(t, view.stale or holding)
-        if view.stale:
+        hold_s = link.note_hold(t, stale or holding)
+        if stale:
             self.decision = hold_decision(self.decision)
         elif view.periods == 0:
-            pose_l = observation.robots[lead_i].pose
+            pose_l = robots[lead_i].pose
             xy = [(pose_l.x, pose_l.y), view.message.base_xy]
             self.decision = self.sync.update(np.array(xy if lead_i == 0 else xy[::-1]))
         # in doubt the decision is kept: the leader repeats its command
         if hold_s > 0.0 and link.hold_exceeds_abort(hold_s):
             self.failure = (
-                f"link: robot{lead_i + 1} and robot{follow_i + 1} held {hold_s:.1f} s without hearing each other "
+                f"link: robot{lead_i + 1} and robot{2 - lead_i} held {hold_s:.1f} s without hearing each other "
                 f"(conditions.link_abort_s = {link.levels.link_abort_s:g} s)"
             )
 
@@ -135,12 +148,13 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         """The leader-follower metrics and the link's own."""
         return super().metrics() | self.link.metrics()
 
-    def _base_velocity(self, a: int, observation: Observation, decision) -> tuple[float, float]:
-        """Robot ``a``'s base command under ``decision`` (its target, stop and speed scale)."""
+    def _base_velocity(self, a: int, robot: RobotObservation, decision) -> tuple[float, float]:
+        """Robot ``a``'s base command from its observation ``robot`` under ``decision`` (target, stop, speed scale)."""
         if decision.stopped[a]:
             return 0.0, 0.0
         p = decision.targets[a]
-        v, omega = self.bases[a].command(observation.robots[a].pose, self.targets[a, p], p)
+        base = self.bases[a]
+        v, omega = base.command(robot.pose, self.targets[a, p], p)
         scale = decision.speed_scale[a]
-        v, omega = v * scale, (omega * scale if self.bases[a].turn_rate_scales_with_speed else omega)
+        v, omega = v * scale, (omega * scale if base.turn_rate_scales_with_speed else omega)
         return self.drive.limit(v, omega)
