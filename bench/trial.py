@@ -223,7 +223,7 @@ class Trial:
                 if controller.done:
                     break
                 t0 = time.perf_counter()
-                commands = controller.commands(Observation.of(latency.ahead(reading)))
+                commands = controller.commands(latency.observation(reading))
                 latency.sent(commands)
                 control_time = time.perf_counter() - t0
                 for event in controller.take_events():

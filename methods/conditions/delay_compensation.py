@@ -10,13 +10,15 @@ so none is penalised for a latency it could have known. ``d = 0`` returns the re
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from collections.abc import Sequence
 
 import numpy as np
 
+from methods.control.trial_controller import Observation, RobotObservation
 from methods.drive_model import mean_rate_limited
-from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult, wrap_angle
+from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
 from methods.unicycle import unicycle_arc
 
 
@@ -40,6 +42,7 @@ class DelayCompensation:
         self.joint_step_rad = np.asarray(joint_step_rad, dtype=float)
         self._joint_step_low = (-self.joint_step_rad).tolist()
         self._joint_step_high = self.joint_step_rad.tolist()
+        self._ahead_s = self.steps * self.dt_s  # the controllers' clock runs this far ahead [s]
         self._line: deque[Sequence[RobotCommand]] = deque()
 
     def reset(self, idle: Sequence[RobotCommand]) -> None:
@@ -56,12 +59,22 @@ class DelayCompensation:
         """``reading`` carried through the pending commands (unchanged without latency)."""
         if not self.steps:
             return reading
-        robot0, robot1 = reading.robots
-        robots = (self._carried(0, robot0), self._carried(1, robot1))
-        return StepResult(reading.time_s + self.steps * self.dt_s, robots, reading.signals, reading.failure)
+        robots = []
+        for a, state in enumerate(reading.robots):
+            pose, v, w, q = self._carried(a, state)
+            robots.append(RobotState(pose, state.pose_true, q, state.ee_position, v, w))
+        return StepResult(reading.time_s + self._ahead_s, (robots[0], robots[1]), reading.signals, reading.failure)
 
-    def _carried(self, a: int, state: RobotState) -> RobotState:
-        """Robot ``a``'s state carried through its pending commands."""
+    def observation(self, reading: StepResult) -> Observation:
+        """What the controllers are handed: `Observation.of` ``ahead(reading)``, without the reading between."""
+        if not self.steps:
+            return Observation.of(reading)
+        state0, state1 = reading.robots
+        robots = (RobotObservation(*self._carried(0, state0)), RobotObservation(*self._carried(1, state1)))
+        return Observation(reading.time_s + self._ahead_s, robots)
+
+    def _carried(self, a: int, state: RobotState) -> tuple[Pose2D, float, float, np.ndarray]:
+        """Robot ``a``'s pose, (v, omega) and joints carried through its pending commands."""
         dt, accel = self.dt_s, self.drive_accel
         low, high = self._joint_step_low, self._joint_step_high
         pose = state.pose
@@ -80,9 +93,18 @@ class DelayCompensation:
                 x, y, theta = unicycle_arc(x, y, theta, v_mean, w_mean, dt)
                 v, w = _velocity_after((v, w), (v_cmd, w_cmd), dt, accel)
             # each joint toward its target within its rate limit (np.minimum/np.maximum, in scalars)
-            target = command.joints.tolist()
-            q = [qi + min(max(ti - qi, lo), hi) for qi, ti, lo, hi in zip(q, target, low, high, strict=True)]
-        return RobotState(Pose2D(x, y, wrap_angle(theta)), state.pose_true, np.array(q), state.ee_position, v, w)
+            q0, q1, q2, q3 = q
+            t0, t1, t2, t3 = command.joints.tolist()
+            q = [
+                q0 + min(max(t0 - q0, low[0]), high[0]), q1 + min(max(t1 - q1, low[1]), high[1]),
+                q2 + min(max(t2 - q2, low[2]), high[2]), q3 + min(max(t3 - q3, low[3]), high[3]),
+            ]
+        heading = math.remainder(theta, _TWO_PI)  # wrap_angle, inlined
+        return Pose2D(x, y, math.pi if heading == -math.pi else heading), v, w, np.array(q)
+
+
+#: One turn [rad], as `wrap_angle` takes it.
+_TWO_PI = 2.0 * math.pi
 
 
 def _velocity_after(
