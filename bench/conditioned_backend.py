@@ -35,7 +35,7 @@ from methods.conditions import (
     rod_spring_stiffness_npm,
 )
 from methods.errors import ConfigError
-from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
+from methods.robot_state import RobotCommand, RobotState, StepResult
 
 
 def conditions_from_config(cfg: Mapping[str, Any]) -> ConditionSettings:
@@ -105,7 +105,7 @@ class ConditionedBackend:
 
     def step(self, commands: Sequence[RobotCommand]) -> StepResult:
         """Queue this period's commands, step the backend with those due, sense the result."""
-        return self._sense(self.inner.step(self._delay.push(commands)))
+        return self._sense(self.inner.step(self._delay.push(commands) if self._delay.steps else commands))
 
     def metrics(self) -> dict[str, Any]:
         """The backend's metrics, the belief's, and the physics draw."""
@@ -129,15 +129,28 @@ class ConditionedBackend:
         self.close()
 
     def _sense(self, reading: StepResult, first: bool = False) -> StepResult:
-        state0, state1 = reading.robots
+        """``reading`` with the sensed poses; the belief's and the sensing's errors recorded."""
         time_s = reading.time_s
-        sensor0, sensor1 = self._sensors
-        if first:
-            pose0, pose1 = sensor0.reset(time_s, state0.pose), sensor1.reset(time_s, state1.pose)
-        else:
-            pose0, pose1 = sensor0.measure(time_s, state0.pose), sensor1.measure(time_s, state1.pose)
-        x0, y0, z0 = self._believed_ee(state0, pose0)
-        x1, y1, z1 = self._believed_ee(state1, pose1)
+        robots, believed = [], []
+        for sensor, state in zip(self._sensors, reading.robots, strict=True):
+            true = state.pose_true
+            pose = sensor.reset(time_s, state.pose) if first else sensor.measure(time_s, state.pose)
+            robots.append(RobotState(pose, true, state.joints, state.ee_position, state.v, state.omega))
+            # where the robot believes its end effector is: the true one carried by the sensing error
+            # (sensed pose * true pose^-1), the arm's reach in its base frame being what it is;
+            # Pose2D.to_base then to_world, in scalars (the same operations in the same order)
+            tx, ty, tt = true.x, true.y, true.theta
+            px, py, pt = pose.x, pose.y, pose.theta
+            miss = math.hypot(px - tx, py - ty)
+            if miss > self._pose_err_max:
+                self._pose_err_max = miss
+            ex, ey, ez = state.ee_position.tolist()
+            c, s = math.cos(tt), math.sin(tt)
+            dx, dy = ex - tx, ey - ty
+            bx, by = c * dx + s * dy, -s * dx + c * dy
+            c, s = math.cos(pt), math.sin(pt)
+            believed.append((px + c * bx - s * by, py + s * bx + c * by, ez))
+        (x0, y0, z0), (x1, y1, z1) = believed
         gap = self._gap  # np.linalg.norm's own sum (BLAS's dot), on a buffer rather than a new array
         gap[0], gap[1], gap[2] = x0 - x1, y0 - y1, z0 - z1
         belief_error = math.sqrt(gap.dot(gap)) - self._load_length_m
@@ -147,31 +160,7 @@ class ConditionedBackend:
             self._belief_sq += belief_error * belief_error
             self._n += 1
         signals = {**reading.signals, "believed_load_length_error_m": belief_error}
-        robots = (
-            RobotState(pose0, state0.pose_true, state0.joints, state0.ee_position, state0.v, state0.omega),
-            RobotState(pose1, state1.pose_true, state1.joints, state1.ee_position, state1.v, state1.omega),
-        )
-        return StepResult(time_s, robots, signals, reading.failure)
-
-    def _believed_ee(self, state: RobotState, pose: Pose2D) -> tuple[float, float, float]:
-        """Where the robot believes its end effector is [m]; records the sensing error of its base.
-
-        The true end effector carried by the sensing error (sensed pose * true pose^-1): the arm's
-        own reach in its base frame is what it is. `Pose2D.to_base` then `to_world`, in scalars
-        (the same operations in the same order).
-        """
-        true = state.pose_true
-        tx, ty, tt = true.x, true.y, true.theta
-        px, py, pt = pose.x, pose.y, pose.theta
-        miss = math.hypot(px - tx, py - ty)
-        if miss > self._pose_err_max:
-            self._pose_err_max = miss
-        ex, ey, ez = state.ee_position.tolist()
-        c, s = math.cos(tt), math.sin(tt)
-        dx, dy = ex - tx, ey - ty
-        bx, by = c * dx + s * dy, -s * dx + c * dy
-        c, s = math.cos(pt), math.sin(pt)
-        return px + c * bx - s * by, py + s * bx + c * by, ez
+        return StepResult(time_s, (robots[0], robots[1]), signals, reading.failure)
 
 
 def make_conditioned_backend(

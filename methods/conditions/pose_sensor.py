@@ -50,7 +50,7 @@ class PoseSensor:
         self._decay_s = -1.0
         self._decay = (0.0, 0.0, 0.0)
         self._next_sample_s = 0.0
-        self._due_s = -math.inf  # when the next sample is due: its time less the slack
+        self._due_s = math.inf if self.ideal else -math.inf  # when the next sample is due, less the slack [s]
         self._last_sample_s = 0.0
         self._sample: Pose2D | None = None
         self._pose_at_sample: Pose2D | None = None
@@ -67,28 +67,20 @@ class PoseSensor:
         self._sample = None
         self.samples = 0
         self._next_sample_s = time_s
-        self._due_s = -math.inf
+        self._due_s = math.inf if self.ideal else -math.inf
         self._last_sample_s = time_s
         return self.measure(time_s, pose)
 
     def measure(self, time_s: float, pose: Pose2D) -> Pose2D:
         """The pose the controllers see at ``time_s`` [s] when the backend reports ``pose``."""
-        if self.ideal:
-            return pose
-        if time_s >= self._due_s:
-            return self._take_sample(time_s, pose)
-        sample, at_sample = self._sample, self._pose_at_sample
-        if self._holds or pose is at_sample:
-            return sample  # type: ignore[return-value]
-        return _compose(_compose(sample, _inverse(at_sample)), pose)  # type: ignore[arg-type]
-
-    @property
-    def bias(self) -> np.ndarray:
-        """The bias now (x [m], y [m], heading [rad])."""
-        return np.array(self._bias)
-
-    def _take_sample(self, time_s: float, pose: Pose2D) -> Pose2D:
-        """A new sample at ``time_s`` [s] of the backend's ``pose`` (bias moved on, then white noise); returned."""
+        if time_s < self._due_s:  # no sample due (always so when ideal)
+            if self.ideal:
+                return pose
+            sample, at_sample = self._sample, self._pose_at_sample
+            if self._holds or pose is at_sample:
+                return sample  # type: ignore[return-value]
+            return _compose(_compose(sample, _inverse(at_sample)), pose)  # type: ignore[arg-type]
+        # a new sample: the bias moves on over the interval, then the white noise (one pass, in scalars)
         elapsed = time_s - self._last_sample_s
         bx, by, bt = self._bias
         normals, i = self._normals, self._next_normal
@@ -122,8 +114,13 @@ class PoseSensor:
         self.samples += 1
         return sample
 
+    @property
+    def bias(self) -> np.ndarray:
+        """The bias now (x [m], y [m], heading [rad])."""
+        return np.array(self._bias)
+
     def _refill(self) -> tuple[list[float], int]:
-        """A new block of standard normals from the stream (`_draw`'s, inlined in `_take_sample`)."""
+        """A new block of standard normals from the stream (`_draw`'s, inlined in `measure`)."""
         self._normals = self.rng.standard_normal(_BLOCK).tolist()
         return self._normals, 0
 
