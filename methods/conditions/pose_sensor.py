@@ -44,11 +44,9 @@ class PoseSensor:
         self._holds = levels.pose_between_samples == "hold"
         self._interval_s = levels.pose_interval_s
         self._slack_s = 0.5 * self.dt_s  # half a period of slack against round-off in time_s
-        self._normals: list[float] = []
-        self._next_normal = 0
-        # the bias's decay over the last interval [s]: its factor, and the innovation gains on x, y and heading
-        self._decay_s = -1.0
-        self._decay = (0.0, 0.0, 0.0)
+        self._normals: list[list[float]] = []  # the block of normals in threes
+        self._next_normal = 0  # the next three's index in the block
+        self._decays: dict[float, tuple[float, float, float]] = {}  # interval [s] -> `_decay_over`
         self._next_sample_s = 0.0
         self._due_s = math.inf if self.ideal else -math.inf  # when the next sample is due, less the slack [s]
         self._last_sample_s = 0.0
@@ -83,27 +81,26 @@ class PoseSensor:
         # a new sample: the bias moves on over the interval, then the white noise (one pass, in scalars)
         elapsed = time_s - self._last_sample_s
         bx, by, bt = self._bias
-        normals, i = self._normals, self._next_normal
+        triples, j = self._normals, self._next_normal
         if self._has_bias and elapsed > 0.0:
-            if elapsed != self._decay_s:  # the same interval as the last sample's: the same factors
-                a = math.exp(-elapsed / self.levels.bias_time_constant_s)
-                gain = math.sqrt(1.0 - a * a)
-                self._decay_s = elapsed
-                self._decay = (a, gain * self._bias_sigma[0], gain * self._bias_sigma[2])
-            a, gain_p, gain_h = self._decay
-            if i + 3 > len(normals):
-                normals, i = self._refill()
-            bx, by = a * bx + gain_p * normals[i], a * by + gain_p * normals[i + 1]
-            bt = a * bt + gain_h * normals[i + 2]
-            i += 3
+            decay = self._decays.get(elapsed)  # a few intervals recur (the period, to the last bit)
+            if decay is None:
+                decay = self._decay_over(elapsed)
+            a, gain_p, gain_h = decay
+            if j >= len(triples):
+                triples, j = self._refill()
+            n0, n1, n2 = triples[j]
+            j += 1
+            bx, by, bt = a * bx + gain_p * n0, a * by + gain_p * n1, a * bt + gain_h * n2
             self._bias = (bx, by, bt)
         if self._has_noise:
-            if i + 3 > len(normals):
-                normals, i = self._refill()
+            if j >= len(triples):
+                triples, j = self._refill()
+            n0, n1, n2 = triples[j]
+            j += 1
             sx, sy, st = self._sigma
-            bx, by, bt = bx + sx * normals[i], by + sy * normals[i + 1], bt + st * normals[i + 2]
-            i += 3
-        self._next_normal = i
+            bx, by, bt = bx + sx * n0, by + sy * n1, bt + st * n2
+        self._next_normal = j
         heading = math.remainder(pose.theta + bt, _TWO_PI)  # wrap_angle, inlined
         sample = self._sample = Pose2D(pose.x + bx, pose.y + by, math.pi if heading == -math.pi else heading)
         self._pose_at_sample = pose
@@ -119,22 +116,33 @@ class PoseSensor:
         """The bias now (x [m], y [m], heading [rad])."""
         return np.array(self._bias)
 
-    def _refill(self) -> tuple[list[float], int]:
-        """A new block of standard normals from the stream (`_draw`'s, inlined in `measure`)."""
-        self._normals = self.rng.standard_normal(_BLOCK).tolist()
+    def _decay_over(self, elapsed: float) -> tuple[float, float, float]:
+        """The bias's decay factor over ``elapsed`` [s] and its innovation gains on x, y and heading (kept)."""
+        a = math.exp(-elapsed / self.levels.bias_time_constant_s)
+        gain = math.sqrt(1.0 - a * a)
+        if len(self._decays) >= _DECAYS_KEPT:  # irregular sample times: start the memo over
+            self._decays.clear()
+        decay = self._decays[elapsed] = (a, gain * self._bias_sigma[0], gain * self._bias_sigma[2])
+        return decay
+
+    def _refill(self) -> tuple[list[list[float]], int]:
+        """A new block of standard normals from the stream, in threes (the same numbers as one by one)."""
+        self._normals = self.rng.standard_normal(_BLOCK).reshape(-1, 3).tolist()
         return self._normals, 0
 
     def _draw(self) -> list[float]:
-        """Three standard normals, drawn from the stream in blocks (the same numbers as one by one)."""
-        i = self._next_normal
-        if i + 3 > len(self._normals):
-            _, i = self._refill()
-        self._next_normal = i + 3
-        return self._normals[i : i + 3]
+        """Three standard normals, drawn from the stream in blocks (`measure` takes them inline)."""
+        j = self._next_normal
+        if j >= len(self._normals):
+            _, j = self._refill()
+        self._next_normal = j + 1
+        return self._normals[j]
 
 
 #: Normals drawn from the stream at a time (a multiple of 3: none is left over between blocks).
 _BLOCK = 3 * 256
+#: Decay factors kept by interval: more distinct intervals than this clear the memo.
+_DECAYS_KEPT = 64
 #: One turn [rad], as `wrap_angle` takes it.
 _TWO_PI = 2.0 * math.pi
 
