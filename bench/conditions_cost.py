@@ -53,7 +53,8 @@ def alternating(rounds: int) -> tuple[dict[str, float], dict[str, dict[str, Any]
     """``rounds`` rounds of the three trials: the ratios to ``ideal`` (medians) and each kind's last metrics.
 
     Ratio keys are ``<kind>_<clock>_<unit>`` (kind ``zero_effect`` or ``lab``, clock ``wall`` or
-    ``cpu``, unit in `UNITS`), plus ``<kind>_steps`` for every kind.
+    ``cpu``, unit in `UNITS`), plus, for every kind, ``<kind>_steps`` and ``<kind>_wall_step_us``
+    (its median wall time a step [µs], the scale the ratios are of).
     """
     times: dict[tuple[str, str, str], list[float]] = {
         (clock, unit, k): [] for clock in ("wall", "cpu") for unit in UNITS for k in KINDS
@@ -79,4 +80,5 @@ def alternating(rounds: int) -> tuple[dict[str, float], dict[str, dict[str, Any]
         f"{kind}_{clock}_{unit}": ratio(clock, unit, kind)
         for kind in ("zero_effect", "lab") for clock in ("wall", "cpu") for unit in UNITS
     } | {f"{kind}_steps": metrics[kind]["steps"] for kind in KINDS}
+    ratios |= {f"{kind}_wall_step_us": statistics.median(times["wall", "step", kind]) * 1e6 for kind in KINDS}
     return ratios, metrics

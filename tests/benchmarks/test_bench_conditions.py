@@ -1,9 +1,12 @@
-"""What ``conditions=lab`` costs in wall time against ``ideal``, on the same kinematic PNG trial (target <= 10 %).
+"""What ``conditions=lab`` costs in wall time against ``ideal``, on the same kinematic PNG trial.
 
 The three alternating trials (``ideal``, ``zero_effect``: the harness's own overhead, ``lab``) are
-`bench.conditions_cost`'s. Run with ``pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s``;
-no assertion on time.
+`bench.conditions_cost`'s. The target (issue #17) is the harness's overhead per step <= 1.10; ``lab``'s
+per-step and whole-trial ratios are printed beside it (its extra steps are the trial's own behaviour).
+Run with ``pytest tests/benchmarks/test_bench_conditions.py --benchmark-only -s``; no assertion on time.
 """
+
+import os
 
 import pytest
 
@@ -29,13 +32,18 @@ def _alternating(rounds: int) -> dict[str, float]:
 
 def test_lab_over_ideal_ratio(benchmark, request):
     rounds = 15 if request.config.getoption("--benchmark-only", default=False) else 1
+    load = os.getloadavg()[0]
     ratios = benchmark.pedantic(_alternating, args=(rounds,), rounds=1, iterations=1)
     benchmark.extra_info |= ratios
-    print(f"\nkinematic PNG trial, over ideal, median of {rounds} alternating rounds "
-          f"(steps: ideal {ratios['ideal_steps']}, lab {ratios['lab_steps']}):")
-    for kind, label in (("zero_effect", "harness overhead (lab machinery, zero effect)"), ("lab", "conditions=lab")):
-        r = {key.removeprefix(f"{kind}_"): value for key, value in ratios.items()}
-        print(f"  {label}: per step {r['wall_step']:.3f}, whole trial {r['wall_trial']:.3f} (wall); "
-              f"per step {r['cpu_step']:.3f}, whole trial {r['cpu_trial']:.3f} (CPU); "
-              f"per step without the IK solves {r['wall_step_ex_ik']:.3f} (wall)")
+    r = ratios
+    ideal_steps, lab_steps = r["ideal_steps"], r["lab_steps"]
+    print(f"\nkinematic PNG trial, medians of {rounds} alternating rounds, load average {load:.2f} at the start, "
+          f"{os.getloadavg()[0]:.2f} at the end")
+    print(f"  ideal: {ideal_steps} steps, {r['ideal_wall_step_us']:.1f} us a step (wall)")
+    print(f"  harness overhead (lab's machinery, every effect at zero: the ideal trial to the bit): "
+          f"{r['zero_effect_wall_step']:.3f}x per step (wall; target <= 1.10), {r['zero_effect_cpu_step']:.3f}x (CPU)")
+    print(f"  conditions=lab: {lab_steps} steps ({100 * (lab_steps / ideal_steps - 1):+.1f} %, the trial's own: PNG "
+          f"steers on noisy positions), per step {r['lab_wall_step']:.3f}x, whole trial {r['lab_wall_trial']:.3f}x "
+          f"(wall); per step {r['lab_cpu_step']:.3f}x, whole trial {r['lab_cpu_trial']:.3f}x (CPU); per step without "
+          f"the IK solves {r['lab_wall_step_ex_ik']:.3f}x (wall)")
     assert all(value > 0 for value in ratios.values())
