@@ -51,3 +51,28 @@ def test_delay_compensation_carries_the_reading_through_the_pending_commands():
     expected = drive.predict(first, (0.0, 0.0), (0.2, 0.0), 0.08, True)
     assert ahead.time_s == 1.0 + 0.16
     assert abs(ahead.robots[0].pose.x - expected.x) < 1e-12 and ahead.robots[0].v == 0.08  # ramped 1 m/s^2
+
+
+@pytest.mark.parametrize("accel", [None, (1.0, 4.0)])
+@pytest.mark.parametrize("steps", [0, 1, 3])
+def test_the_observation_handed_to_the_controllers_is_the_carried_reading(steps, accel):
+    from methods.conditions import DelayCompensation
+    from methods.control.trial_controller import Observation
+    from methods.robot_state import Pose2D, RobotState, StepResult
+
+    rng = np.random.default_rng(steps)
+    comp = DelayCompensation(steps, 0.08, accel, np.full(4, 0.05))
+    comp.reset(_cmd(0.0))
+    for _ in range(steps + 1):
+        comp.sent(tuple(RobotCommand(*rng.normal(size=2), rng.normal(size=4)) for _ in range(2)))
+    states = tuple(
+        RobotState(Pose2D(*rng.normal(size=2), 3.1), Pose2D(0.0, 0.0, 0.0), rng.normal(size=4), np.zeros(3), 0.1, -0.2)
+        for _ in range(2)
+    )
+    reading = StepResult(2.0, states)
+    want, got = Observation.of(comp.ahead(reading)), comp.observation(reading)
+    assert got.time_s == want.time_s
+    for g, w in zip(got.robots, want.robots, strict=True):
+        assert (g.pose, g.v, g.omega) == (w.pose, w.v, w.omega) and np.array_equal(g.joints, w.joints)
+    if steps:
+        assert got.robots[0].pose != states[0].pose  # carried: the test compares something that moved
