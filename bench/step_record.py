@@ -15,7 +15,7 @@ ROBOTS = ("robot1", "robot2")
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotStepRecord:
     """What one robot did in one control step (world frame, SI units).
 
@@ -68,7 +68,7 @@ class RobotStepRecord:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class StepRecord:
     """Both robots' records of one control step plus the rod and solver figures.
 

@@ -15,7 +15,7 @@ _FLOAT64 = np.dtype(np.float64)
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Pose2D:
     """Pose of a mobile base (its ``base_footprint`` frame) in the world plane.
 
@@ -69,7 +69,7 @@ def wrap_angle(angle: float) -> float:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotCommand:
     """What the harness asks of one mobile manipulator for one control period.
 
@@ -91,7 +91,7 @@ class RobotCommand:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotState:
     """What a backend measured of one mobile manipulator.
 
@@ -113,7 +113,7 @@ class RobotState:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class StepResult:
     """One backend reading after ``reset`` or ``step``.
 

@@ -21,7 +21,7 @@ from methods.robot_state import Pose2D, RobotCommand, StepResult
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotObservation:
     """What one robot knows of itself at the start of a period (the controllers' only input).
 
@@ -39,7 +39,7 @@ class RobotObservation:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Observation:
     """What both robots know at time ``time_s`` [s]; sensing conditions act on this, not on the truth.
 
@@ -75,7 +75,7 @@ class ControllerEvent:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ControllerStep:
     """What a controller decided for the period just commanded, for the step record.
 

@@ -29,7 +29,7 @@ class IKStatus:
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class IKResult:
     """Joint solution of one leader or follower IK problem, with its residuals.
 

@@ -15,7 +15,7 @@ __all__ = ["LeaderFollowerIK", "LeaderFollowerResult", "LeaderLink"]
 
 
 @quick_init
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class LeaderFollowerResult:
     """Both arms' solutions of one step.
 

@@ -11,7 +11,7 @@ from methods.quick_init import quick_init
 
 def _pair():
     def make():
-        @dataclasses.dataclass(frozen=True)
+        @dataclasses.dataclass(frozen=True, slots=True)
         class Sample:
             a: float
             b: np.ndarray
@@ -23,15 +23,20 @@ def _pair():
     return make(), quick_init(make())
 
 
+def _fields(obj) -> dict:
+    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+
+
 def test_the_same_fields_defaults_and_factories_as_the_dataclass_init():
     plain, quick = _pair()
     b = np.arange(3.0)
     for args, kwargs in (((1.0, b), {}), ((1.0, b, 5), {}), ((1.0,), {"b": b, "d": {"x": 1}})):
-        ref, got = vars(plain(*args, **kwargs)), vars(quick(*args, **kwargs))
+        ref, got = _fields(plain(*args, **kwargs)), _fields(quick(*args, **kwargs))
         assert list(got) == list(ref) == ["a", "b", "c", "d"]
         assert all(got[k] is ref[k] for k in "abc") and got["d"] == ref["d"]
         assert (got["d"] is ref["d"]) == ("d" in kwargs)  # a given value is kept, a default is made
     assert quick(1.0, b).d is not quick(1.0, b).d  # a fresh default per instance
+    assert not hasattr(quick(1.0, b), "__dict__")  # slots only: reads stay specialised
     with pytest.raises(TypeError):
         quick(1.0)  # b is required
     with pytest.raises(TypeError):
@@ -55,17 +60,24 @@ def test_refuses_what_it_cannot_do():
         a: float
 
     @dataclasses.dataclass(frozen=True)
+    class Unslotted:
+        a: float
+
+    @dataclasses.dataclass(frozen=True, slots=True)
     class Checked:
         a: float
 
         def __post_init__(self) -> None:
             pass
 
-    @dataclasses.dataclass(frozen=True)
+    @dataclasses.dataclass(frozen=True, slots=True)
     class Derived:
         a: float
         b: float = dataclasses.field(init=False, default=0.0)
 
-    for cls, words in ((Mutable, "frozen dataclass"), (Checked, "__post_init__"), (Derived, "positional")):
+    refused = (
+        (Mutable, "frozen dataclass"), (Unslotted, "slots=True"), (Checked, "__post_init__"), (Derived, "positional"),
+    )
+    for cls, words in refused:
         with pytest.raises(TypeError, match=words):
             quick_init(cls)
