@@ -142,4 +142,4 @@ def parallel_sweep(seeds: int, jobs: int = 2) -> Figure:
              f"({sequential.wall_s / warm.wall_s:.2f}x); joblib {joblib.wall_s:.1f} s "
              f"({sequential.wall_s / joblib.wall_s:.2f}x); {jobs} workers") if ok else "a sweep failed"
     return Figure(f"{trials}-trial kinematic sweep, warm and joblib launchers vs sequential", value, at,
-                  f"python -m bench.sweep_benchmark --seeds {seeds} --launcher warm")
+                  f"python -m bench.sweep_benchmark --seeds {seeds} --launcher warm log_mcap=false")
