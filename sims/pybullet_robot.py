@@ -247,19 +247,8 @@ class PybulletRobot:
         ref_left, ref_right = self._wheel_ref
         # Velocity loop with integral action, as the XM430's velocity mode (PI): the wheel follows the
         # integral of its speed reference, kept within a window of the measured angle (anti-windup).
-        # min(max(ref, lo), hi) written out (bit for bit the same).
-        ref_left += speed_left * dt
-        low, high = left - WHEEL_WINDUP_WINDOW_RAD, left + WHEEL_WINDUP_WINDOW_RAD
-        if low > ref_left:
-            ref_left = low
-        if high < ref_left:
-            ref_left = high
-        ref_right += speed_right * dt
-        low, high = right - WHEEL_WINDUP_WINDOW_RAD, right + WHEEL_WINDUP_WINDOW_RAD
-        if low > ref_right:
-            ref_right = low
-        if high < ref_right:
-            ref_right = high
+        ref_left = _within_windup(ref_left + speed_left * dt, left)
+        ref_right = _within_windup(ref_right + speed_right * dt, right)
         self._wheel_ref = (ref_left, ref_right)
         targets = self._targets[k]
         targets[0] = ref_left
@@ -329,3 +318,16 @@ class PybulletRobot:
         """World position [m] and orientation (quaternion x, y, z, w) of the end-effector link frame."""
         state = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
         return np.asarray(state[4], dtype=float), state[5]
+
+
+def _within_windup(reference_rad: float, measured_rad: float) -> float:
+    """The wheel's integrated reference [rad] kept within `WHEEL_WINDUP_WINDOW_RAD` of its measured angle.
+
+    ``min(max(reference, low), high)`` written out: the same result to the bit, without the builtins' calls.
+    """
+    low, high = measured_rad - WHEEL_WINDUP_WINDOW_RAD, measured_rad + WHEEL_WINDUP_WINDOW_RAD
+    if low > reference_rad:
+        reference_rad = low
+    if high < reference_rad:
+        reference_rad = high
+    return reference_rad
