@@ -138,7 +138,7 @@ def test_joblib_workers_end_when_the_sweep_is_killed(tmp_path):
 
     sweep = tmp_path / "sweep"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "bench", "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "seed=range(6)",
+        [sys.executable, "-m", "bench", "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "seed=range(40)",
          "sim=kinematic", "log_mcap=false", "progress=false", f"hydra.sweep.dir={sweep}"],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path,
     )
@@ -163,6 +163,7 @@ def test_joblib_workers_end_when_the_sweep_is_killed(tmp_path):
 
     table = load_results(sweep)
     started = [p for p in sweep.iterdir() if p.is_dir() and p.name[0].isdigit()]
+    assert 2 <= len(started) < 40, "the kill did not land mid-sweep"  # 40 trials of ~0.1 s outlast the kill
     assert len(table) == len(started)  # every started point has a row (interrupted ones say so)
 
 
