@@ -204,6 +204,11 @@ class SlqMpc:
         self.last_iterations = 0
         self.last_accepted = 0
 
+    @property
+    def lm_damping(self) -> float:
+        """The Levenberg-Marquardt term the next solve starts from (each solve adapts it; reset to 1e-6)."""
+        return self._lambda
+
     # ------------------------------------------------------------------ protocol
 
     def reset(self, pose: Pose2D, joints: np.ndarray) -> None:

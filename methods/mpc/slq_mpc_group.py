@@ -49,9 +49,9 @@ class SlqMpcGroup:
 
             solutions = SlqCompiledSolver.solve_all(
                 [m.solver for m in mpcs], [p.x0 for p in periods], [p.u_init for p in periods],  # type: ignore[misc]
-                [p.reference for p in periods], [p.iterations for p in periods], [m._lambda for m in mpcs], trace,
+                [p.reference for p in periods], [p.iterations for p in periods], [m.lm_damping for m in mpcs], trace,
             )
         else:
-            solutions = [m.solver.solve(p.x0, p.u_init, p.reference, p.iterations, m._lambda, m.trace is not None)
+            solutions = [m.solver.solve(p.x0, p.u_init, p.reference, p.iterations, m.lm_damping, m.trace is not None)
                          for m, p in zip(mpcs, periods, strict=True)]
         return [m.complete_period(p, s, q) for m, p, s, q in zip(mpcs, periods, solutions, joints, strict=True)]
