@@ -2,9 +2,14 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
+
+if str(Path(__file__).parent) not in sys.path:  # the process helper sits next to this file
+    sys.path.insert(0, str(Path(__file__).parent))
+from worker_processes import wait_gone  # noqa: E402
 
 pytestmark = pytest.mark.integration  # each test runs `python -m bench` in a subprocess
 
@@ -132,7 +137,6 @@ def test_the_report_counts_the_points_that_never_ran(tmp_path):
 
 def test_joblib_workers_end_when_the_sweep_is_killed(tmp_path):
     """``kill -9`` of a joblib sweep: its workers stop their trials (outputs and rows written) and exit."""
-    import os
     import signal
     import time
 
@@ -151,29 +155,13 @@ def test_joblib_workers_end_when_the_sweep_is_killed(tmp_path):
     assert workers, "no joblib worker found"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    deadline = time.monotonic() + 30
-    alive = workers
-    while alive and time.monotonic() < deadline:
-        time.sleep(0.5)
-        alive = [w for w in alive if _running(w)]
-    for w in alive:  # do not leave them behind if the test fails
-        os.kill(w, signal.SIGKILL)
-    assert not alive, "joblib workers outlived the sweep"
+    assert not wait_gone(workers, timeout_s=30.0, poll_s=0.5), "joblib workers outlived the sweep"
     from bench.results_table import load_results
 
     table = load_results(sweep)
     started = [p for p in sweep.iterdir() if p.is_dir() and p.name[0].isdigit()]
     assert 2 <= len(started) < 40, "the kill did not land mid-sweep"  # 40 trials of ~0.1 s outlast the kill
     assert len(table) == len(started)  # every started point has a row (interrupted ones say so)
-
-
-def _running(pid: int) -> bool:
-    """Whether process ``pid`` exists and is not a zombie."""
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
 
 
 def test_every_started_trial_has_a_row_after_ctrl_c_of_a_joblib_sweep(tmp_path):

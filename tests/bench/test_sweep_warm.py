@@ -6,11 +6,16 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from bench.results_table import load_results
 from bench.sweep_benchmark import compare_tables
+
+if str(Path(__file__).parent) not in sys.path:  # the process helper sits next to this file
+    sys.path.insert(0, str(Path(__file__).parent))
+from worker_processes import wait_gone  # noqa: E402
 
 pytestmark = pytest.mark.integration  # each test runs `python -m bench -m` in a subprocess
 
@@ -75,17 +80,6 @@ def _assert_every_started_trial_recorded(sweep):
     assert len(list((sweep / "rows").glob("*.json"))) == len(started)
 
 
-def _wait_gone(workers, timeout_s=30.0):
-    deadline = time.monotonic() + timeout_s
-    alive = workers
-    while alive and time.monotonic() < deadline:
-        time.sleep(0.3)
-        alive = [w for w in alive if _running(w)]
-    for w in alive:  # do not leave them behind if the test fails
-        os.kill(w, signal.SIGKILL)
-    return alive
-
-
 @pytest.mark.parametrize(("signum", "status", "group"), [
     (signal.SIGTERM, 143, False),  # a scheduler stops the sweep's process only
     (signal.SIGINT, 130, True),    # a terminal's Ctrl-C reaches the whole process group
@@ -99,7 +93,7 @@ def test_a_stop_of_the_sweep_stops_its_workers_and_every_started_trial_has_a_row
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == status, err
     assert "Traceback" not in err
-    assert not _wait_gone(workers, 5.0), "warm workers outlived the sweep"
+    assert not wait_gone(workers, 5.0), "warm workers outlived the sweep"
     _assert_every_started_trial_recorded(sweep)
 
 
@@ -108,15 +102,6 @@ def test_warm_workers_end_when_the_sweep_is_killed(tmp_path):
     proc, sweep, workers = _start_mpc_sweep(tmp_path, settle_s=3.0)  # the trials are in their loops
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    assert not _wait_gone(workers), "warm workers outlived the sweep"
+    assert not wait_gone(workers), "warm workers outlived the sweep"
     started = [d for d in sweep.glob("[0-9]*_*") if d.is_dir()]
     assert all((d / "metrics.json").is_file() for d in started), [sorted(p.name for p in d.iterdir()) for d in started]
-
-
-def _running(pid: int) -> bool:
-    """Whether process ``pid`` exists and is not a zombie."""
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
