@@ -124,12 +124,15 @@ def _arm_for(lower: tuple[float, ...], upper: tuple[float, ...], rate: tuple[flo
     return ArmModel.from_urdf(urdf_path(), lower=list(lower), upper=list(upper), velocity_limit=list(rate))
 
 
+def _limits_key(limits: RobotLimits) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    """The joint limits as the caches' key: lower [rad], upper [rad], rate [rad/s]."""
+    return (tuple(limits.joint_lower_rad.tolist()), tuple(limits.joint_upper_rad.tolist()),
+            tuple(limits.joint_velocity_radps.tolist()))
+
+
 def arm_model(limits: RobotLimits):
     """The one arm model (Pinocchio, from the URDF) with the robot group's joint limits; cached."""
-    return _arm_for(
-        tuple(limits.joint_lower_rad.tolist()), tuple(limits.joint_upper_rad.tolist()),
-        tuple(limits.joint_velocity_radps.tolist()),
-    )
+    return _arm_for(*_limits_key(limits))
 
 
 def reach(config: TrialConfig):
@@ -141,10 +144,8 @@ def reach(config: TrialConfig):
     Raises:
         ConfigError: ``reach_margin_m`` leaves no disc, or nothing is reachable at ``scenario.height_m``.
     """
-    lim = config.limits
     try:
-        return _reach_for(tuple(lim.joint_lower_rad.tolist()), tuple(lim.joint_upper_rad.tolist()),
-                          tuple(lim.joint_velocity_radps.tolist()), config.height_m, config.trial.reach_margin_m)
+        return _reach_for(*_limits_key(config.limits), config.height_m, config.trial.reach_margin_m)
     except ConfigError as exc:
         raise ConfigError(_REACH_KEYS.get(exc.key, exc.key), exc.problem) from None
 
