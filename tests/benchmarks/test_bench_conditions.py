@@ -42,8 +42,8 @@ def test_lab_over_ideal_ratio(benchmark, request):
     print(f"  ideal: {ideal_steps} steps, {r['ideal_wall_step_us']:.1f} us a step (wall)")
     print(f"  harness overhead (lab's machinery, every effect at zero: the ideal trial to the bit): "
           f"{r['zero_effect_wall_step']:.3f}x per step (wall; target <= 1.10), {r['zero_effect_cpu_step']:.3f}x (CPU)")
-    print(f"  conditions=lab: {lab_steps} steps ({100 * (lab_steps / ideal_steps - 1):+.1f} %, the trial's own: PNG "
-          f"steers on noisy positions), per step {r['lab_wall_step']:.3f}x, whole trial {r['lab_wall_trial']:.3f}x "
+    print(f"  conditions=lab: {lab_steps} steps ({100 * (lab_steps / ideal_steps - 1):+.1f} %, the trial's own steps: "
+          f"README, Real-world conditions), per step {r['lab_wall_step']:.3f}x, whole trial {r['lab_wall_trial']:.3f}x "
           f"(wall); per step {r['lab_cpu_step']:.3f}x, whole trial {r['lab_cpu_trial']:.3f}x (CPU); per step without "
           f"the IK solves {r['lab_wall_step_ex_ik']:.3f}x (wall)")
     assert all(value > 0 for value in ratios.values())
