@@ -79,12 +79,22 @@ def _trial(overrides: Sequence[str]):
 
 
 def process_wall(runs: int, out_dir: Path) -> Figure:
-    """Wall time of whole ``python -m bench sim=kinematic`` processes [s]."""
+    """Wall time of whole ``python -m bench sim=kinematic`` processes [s], and its floor beside it.
+
+    The floor, timed alternately in the same run, is what the default trial cannot do without: the
+    imports of Hydra, NumPy, Pinocchio and pyarrow.parquet and one Hydra composition of the config
+    (`bench.startup_benchmark`).
+    """
+    from bench.startup_benchmark import FLOORS, WITH_COMPOSITION
+
     at = load()
-    times = [_run([sys.executable, "-m", "bench", "sim=kinematic", f"hydra.run.dir={out_dir / f'run{i}'}"])
-             for i in range(runs)]
-    return Figure("whole `python -m bench sim=kinematic` process [s]", spread(times, 1.0, ".2f"), at,
-                  "time python -m bench sim=kinematic")
+    times, floors = [], []
+    for i in range(runs):
+        times.append(_run([sys.executable, "-m", "bench", "sim=kinematic", f"hydra.run.dir={out_dir / f'run{i}'}"]))
+        floors.append(_run([sys.executable, "-c", FLOORS[WITH_COMPOSITION]]))
+    return Figure("whole `python -m bench sim=kinematic` process [s]",
+                  f"{spread(times, 1.0, '.2f')}; floor (imports, one composition) {statistics.median(floors):.2f}",
+                  at, "python -m bench.startup_benchmark")
 
 
 def trial_loop(runs: int, reference: str = "polyline") -> Figure:

@@ -2,15 +2,17 @@
 
 Runs, alternating, ``--runs`` times each (medians printed with the load average beside):
 
-- the import floor: ``python -c "import hydra, numpy, pinocchio"`` (what any Hydra + Pinocchio
-  harness pays), and the same with ``pandas`` and ``pyarrow.parquet`` (the time series' writer);
+- the floor: ``python -c "import hydra, numpy, pinocchio"`` (what any Hydra + Pinocchio harness
+  pays), the same with ``pyarrow.parquet`` (the time series' writer; the trial does not import
+  pandas), and that plus one Hydra composition of this project's config (its schemas registered,
+  Hydra's own ``compose``): what the default trial cannot do without;
 - the whole process ``python -m bench sim=kinematic`` with ``log_mcap=false`` and with the default
   ``log_mcap=true``, and the trial's own ``wall_time_s`` from its ``metrics.json``;
 - with ``--reference DIR`` (another checkout, e.g. the main branch), the same process from there,
   measured in the same run, and the ratio.
 
-"Beyond floor and trial" is the process less the pandas floor and the trial's own wall time: what
-the harness's start-up (config, Hydra's run, outputs) costs. Nothing is asserted: it prints.
+"Beyond floor and trial" is the process less the last floor and the trial's own wall time: what the
+harness adds (its own imports, the config check, Hydra's run, the outputs). Nothing is asserted: it prints.
 """
 
 from __future__ import annotations
@@ -26,10 +28,20 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+#: The last floor composes the default config as ``python -m bench`` does, with Hydra's compose API.
+_COMPOSE = (
+    "from hydra import compose, initialize_config_dir; from bench.config_schema import register_schemas; "
+    "from bench.project_files import CONF_DIR; register_schemas(); "
+    "initialize_config_dir(config_dir=str(CONF_DIR), version_base='1.3').__enter__(); "
+    "compose(config_name='config', overrides=['sim=kinematic'])"
+)
 FLOORS = {
     "import hydra, numpy, pinocchio": "import hydra, numpy, pinocchio",
-    "... + pandas, pyarrow.parquet": "import hydra, numpy, pinocchio, pandas, pyarrow.parquet",
+    "... + pyarrow.parquet": "import hydra, numpy, pinocchio, pyarrow.parquet",
+    "... + one composition of the config": f"import hydra, numpy, pinocchio, pyarrow.parquet; {_COMPOSE}",
 }
+#: The floor the process is measured against (`bench.speed` prints it beside the process).
+WITH_COMPOSITION = "... + one composition of the config"
 
 
 def _timed(command: list[str], root: Path) -> float:
@@ -70,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
           f"({os.cpu_count()} CPUs)")
     for name, value in med.items():
         print(f"  {name:<62} {value:6.3f} s  (min {min(samples[name]):.3f}, max {max(samples[name]):.3f})")
-    floor = med["... + pandas, pyarrow.parquet"]
+    floor = med[WITH_COMPOSITION]
     for label in roots:
         for mcap in (False, True):
             beyond = med[f"{label}: python -m bench sim=kinematic log_mcap={mcap}"] - floor \
