@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from bench.arm_link_chain import LinkTransform
+from bench.arm_link_chain import ArmLinkChain, LinkTransform
 from bench.foxglove_schemas import LINE_STRIP
 from bench.step_record import ROBOTS, RobotStepRecord, StepRecord
 from methods.planning.planned_trajectories import Obstacle, PlannedTrajectories
@@ -21,9 +21,9 @@ from methods.robot_state import Pose2D
 
 WORLD_FRAME = "world"
 ROBOT_COLOURS = {"robot1": (0.12, 0.47, 0.71), "robot2": (1.0, 0.50, 0.05)}
-_ROD_DIAMETER_M = 0.02
+ROD_DIAMETER_M = 0.02
 #: Load-length errors [m] at which the rod is drawn fully green and fully red.
-_ROD_GREEN_M, _ROD_RED_M = 0.005, 0.05
+ROD_GREEN_M, ROD_RED_M = 0.005, 0.05
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -80,15 +80,19 @@ def rgba(r: float, g: float, b: float, a: float) -> dict[str, float]:
 
 def z_to(direction: np.ndarray) -> np.ndarray:
     """Shortest-arc quaternion (x, y, z, w) that turns +z onto the unit ``direction``."""
-    dx, dy, dz = (float(v) for v in direction)
+    return np.array(z_to_floats(*(float(v) for v in direction)))
+
+
+def z_to_floats(dx: float, dy: float, dz: float) -> tuple[float, float, float, float]:
+    """`z_to` of the unit direction (dx, dy, dz), as four floats."""
     if dz > 1.0 - 1e-12:
-        return IDENTITY.copy()
+        return 0.0, 0.0, 0.0, 1.0
     if dz < -1.0 + 1e-12:
-        return np.array([1.0, 0.0, 0.0, 0.0])
+        return 1.0, 0.0, 0.0, 0.0
     # q = (z x d, 1 + z.d) normalised; z x d = (-dy, dx, 0)
     w = 1.0 + dz
     norm = math.sqrt(dx * dx + dy * dy + w * w)
-    return np.array([-dy / norm, dx / norm, 0.0, w / norm])
+    return -dy / norm, dx / norm, 0.0, w / norm
 
 
 def frame_transform(stamp: dict[str, int], t: LinkTransform, robot: str) -> dict[str, Any]:
@@ -100,6 +104,34 @@ def frame_transform(stamp: dict[str, int], t: LinkTransform, robot: str) -> dict
         "translation": vector(t.translation),
         "rotation": _quaternion(t.rotation),
     }
+
+
+def moving_transforms(record: StepRecord, stamp: dict[str, int], chain: ArmLinkChain) -> list[dict[str, Any]]:
+    """The ``FrameTransform`` of each robot's base (world -> root link) and revolute joints at ``record``."""
+    out = []
+    for name, robot in zip(ROBOTS, record.robots, strict=True):
+        pose = robot.pose_true
+        half = 0.5 * float(pose.theta)
+        out.append({
+            "timestamp": stamp,
+            "parent_frame_id": WORLD_FRAME,
+            "child_frame_id": f"{name}/{chain.root}",
+            "translation": {"x": float(pose.x), "y": float(pose.y), "z": 0.0},
+            "rotation": {"x": 0.0, "y": 0.0, "z": math.sin(half), "w": math.cos(half)},
+        })
+        revolute = [j for j in chain.joints if j.axis is not None]
+        for joint, angle in zip(revolute, robot.joints, strict=True):
+            h = 0.5 * float(angle)
+            sh = math.sin(h)
+            axis = tuple(float(a) for a in joint.axis)
+            out.append({
+                "timestamp": stamp,
+                "parent_frame_id": f"{name}/{joint.parent}",
+                "child_frame_id": f"{name}/{joint.child}",
+                "translation": vector(joint.origin),
+                "rotation": {"x": axis[0] * sh, "y": axis[1] * sh, "z": axis[2] * sh, "w": math.cos(h)},
+            })
+    return out
 
 
 def scene_entity(stamp: dict[str, int], frame_id: str, entity_id: str, *, frame_locked: bool) -> dict[str, Any]:
@@ -205,9 +237,9 @@ def rod_entity(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
     if length < 1e-9 or not math.isfinite(length):
         return entity
     error = abs(float(record.load_length_error_m))
-    red = min(max((error - _ROD_GREEN_M) / (_ROD_RED_M - _ROD_GREEN_M), 0.0), 1.0) if math.isfinite(error) else 1.0
+    red = min(max((error - ROD_GREEN_M) / (ROD_RED_M - ROD_GREEN_M), 0.0), 1.0) if math.isfinite(error) else 1.0
     entity["cylinders"] = [cylinder(tuple((a + b) / 2), z_to(span / length),
-                                     (_ROD_DIAMETER_M, _ROD_DIAMETER_M, length),
+                                     (ROD_DIAMETER_M, ROD_DIAMETER_M, length),
                                      rgba(red, 1.0 - 0.7 * red, 0.1, 1.0))]
     return entity
 

@@ -23,10 +23,12 @@ topic                     schema                     content
 
 Log time is the trial's wall-clock start plus trial time (``time_s`` of each record), so Foxglove
 shows the date the trial ran; every message's ``timestamp`` is trial time. The messages themselves
-are built in `bench.mcap_messages`. Chunks are small and flushed at least every ``flush_period_s`` of log time or of
-wall time, whichever comes first, so a process killed mid-trial leaves a file from which a
-streaming reader (`bench.trial_log.read_trial_log`) recovers every message but the last
-``flush_period_s`` or so.
+are built in `bench.mcap_messages`; those of every step (``/tf``, ``/scene/rod``, ``/commands``, ``/state``,
+``/metrics/step``) are formatted by `bench.mcap_step_encoder` to the same bytes, and the file is
+written by `bench.mcap_chunk_writer` (about a sixth of the `mcap` library writer's cost). Chunks
+are small and flushed at least every ``flush_period_s`` of log time or of wall time, whichever comes
+first, so a process killed mid-trial leaves a file from which a streaming reader
+(`bench.trial_log.read_trial_log`) recovers every message but the last ``flush_period_s`` or so.
 """
 
 from __future__ import annotations
@@ -39,16 +41,15 @@ from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
-from mcap.writer import CompressionType, Writer
 
 from bench.arm_link_chain import ArmLinkChain, axis_angle_quaternion
 from bench.foxglove_schemas import FOXGLOVE_SCHEMAS, LOG_LEVELS
 from bench.harness_log_schemas import HARNESS_SCHEMAS
+from bench.mcap_chunk_writer import McapChunkWriter
 from bench.mcap_messages import (  # the sink's message builders
     IDENTITY,
     ROBOT_COLOURS,
     WORLD_FRAME,
-    commands_message,
     cylinder,
     derived_events,
     frame_transform,
@@ -56,19 +57,17 @@ from bench.mcap_messages import (  # the sink's message builders
     plain_config,
     pose_message,
     rgba,
-    rod_entity,
     ros_time,
     scalar,
     scene_entity,
     scene_update,
-    state_message,
-    step_metrics_message,
     to_ns,
     trajectory_entities,
     vector,
     world_message,
     z_to,
 )
+from bench.mcap_step_encoder import EncodedStep, StepEncoder
 from bench.step_record import ROBOTS, StepRecord
 from methods.errors import ConfigError, HarnessError, check_choice, check_non_negative, check_positive
 from methods.planning.planned_trajectories import PlannedTrajectories
@@ -97,6 +96,7 @@ _LOGGER_NAME = "bench.trial"
 _CHASSIS_CENTRE, _CHASSIS_SIZE = (-0.064, 0.0, 0.047), (0.266, 0.266, 0.094)
 _WHEEL_Y, _WHEEL_Z, _WHEEL_RADIUS, _WHEEL_WIDTH = 0.144, 0.023, 0.033, 0.018
 _LINK_DIAMETER_M = 0.03
+_ENCODE = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode  # json.dumps(..., same options)
 
 
 class McapTrialSink:
@@ -145,16 +145,10 @@ class McapTrialSink:
         self._last_scene_ns: int | None = None
         self._scene_pending: StepRecord | None = None
         self.chain = chain if chain is not None else ArmLinkChain()
-        self._base_frames = [f"{name}/{self.chain.root}" for name in ROBOTS]
-        self._revolute = [
-            [(f"{name}/{j.parent}", f"{name}/{j.child}", vector(j.origin), tuple(float(a) for a in j.axis))
-             for j in self.chain.joints if j.axis is not None]
-            for name in ROBOTS
-        ]
-        check_choice("compression", compression, ("zstd", "none"))
-        self._compression = CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE
+        self._encoder = StepEncoder(self.chain)
+        self._compression = check_choice("compression", compression, ("zstd", "none"))
         self._file: IO[bytes] | None = None
-        self._writer: Writer | None = None
+        self._writer: McapChunkWriter | None = None
         self._channels: dict[str, int] = {}
         self._finished = False
         self._trajectories: PlannedTrajectories | None = None
@@ -184,52 +178,41 @@ class McapTrialSink:
 
     def step(self, record: StepRecord) -> None:
         """Write one control step: transforms, rod, targets (when they change), commands, state, metrics."""
-        self._open()
+        writer = self._open()
         ns = to_ns(record.time_s)
-        stamp = ros_time(ns)
+        stamp = self._encoder.stamp(ns)
         due = self._last_scene_ns is None or ns - self._last_scene_ns >= self.scene_period_s * 1e9 - 1
+        encoded = self._encoder.encode(record, stamp, scene=due)
         if due:
-            self._write_scene(record, ns, stamp)
+            self._write_scene(encoded, ns)
         self._scene_pending = None if due else record
         for i, (name, robot) in enumerate(zip(ROBOTS, record.robots, strict=True)):
             previous = self._previous.robots[i].target_index if self._previous is not None else None
             if robot.target_index != previous:
                 target = self._target_pose(i, robot.target_index)
                 if target is not None:
-                    self._write(f"/{name}/target", ns, {"timestamp": stamp, "frame_id": WORLD_FRAME,
+                    self._write(f"/{name}/target", ns, {"timestamp": ros_time(ns), "frame_id": WORLD_FRAME,
                                                         "pose": target})
-        self._write("/commands", ns, commands_message(record, stamp))
-        self._write("/state", ns, state_message(record, stamp))
-        self._write("/metrics/step", ns, step_metrics_message(record, stamp))
+        wall_ns = self.wall_start_ns + ns
+        channels = self._channels
+        writer.add_message(channels["/commands"], wall_ns, encoded.commands)
+        writer.add_message(channels["/state"], wall_ns, encoded.state)
+        writer.add_message(channels["/metrics/step"], wall_ns, encoded.step_metrics)
+        self._wrote(ns, 3)
         if self.derive_events and self._previous is not None:
             for level, message in derived_events(self._previous, record):
                 self._log(ns, level, message)
         self._previous = record
         self._maybe_flush(ns)
 
-    def _write_scene(self, record: StepRecord, ns: int, stamp: dict[str, int]) -> None:
+    def _write_scene(self, encoded: EncodedStep, ns: int) -> None:
         """The moving part of the 3-D scene: base and joint transforms, the rod."""
-        for i, robot in enumerate(record.robots):
-            pose = robot.pose_true
-            half = 0.5 * float(pose.theta)
-            self._write("/tf", ns, {
-                "timestamp": stamp,
-                "parent_frame_id": WORLD_FRAME,
-                "child_frame_id": self._base_frames[i],
-                "translation": {"x": float(pose.x), "y": float(pose.y), "z": 0.0},
-                "rotation": {"x": 0.0, "y": 0.0, "z": math.sin(half), "w": math.cos(half)},
-            })
-            for (parent, child, translation, axis), angle in zip(self._revolute[i], robot.joints, strict=True):
-                h = 0.5 * float(angle)
-                sh = math.sin(h)
-                self._write("/tf", ns, {
-                    "timestamp": stamp,
-                    "parent_frame_id": parent,
-                    "child_frame_id": child,
-                    "translation": translation,
-                    "rotation": {"x": axis[0] * sh, "y": axis[1] * sh, "z": axis[2] * sh, "w": math.cos(h)},
-                })
-        self._write("/scene/rod", ns, scene_update([rod_entity(record, stamp)]))
+        writer, wall_ns = self._open(), self.wall_start_ns + ns
+        channel = self._channels["/tf"]
+        for data in encoded.transforms:
+            writer.add_message(channel, wall_ns, data)
+        writer.add_message(self._channels["/scene/rod"], wall_ns, encoded.rod)  # type: ignore[arg-type]
+        self._wrote(ns, len(encoded.transforms) + 1)
         self._last_scene_ns = ns
 
     def event(self, time_s: float, level: str, message: str) -> None:
@@ -251,7 +234,8 @@ class McapTrialSink:
             writer = self._open()
             if self._scene_pending is not None:  # the last step's scene was skipped by scene_period_s
                 pending_ns = to_ns(self._scene_pending.time_s)
-                self._write_scene(self._scene_pending, pending_ns, ros_time(pending_ns))
+                stamp = self._encoder.stamp(pending_ns)
+                self._write_scene(self._encoder.encode(self._scene_pending, stamp, scene=True), pending_ns)
             ns = self._last_log_ns
             plain = {str(k): scalar(v) for k, v in metrics.items()}
             self._write("/metrics/final", ns, {"timestamp": ros_time(ns), "metrics": plain})
@@ -271,31 +255,33 @@ class McapTrialSink:
 
     # --- internals ---------------------------------------------------------------------------------
 
-    def _open(self) -> Writer:
+    def _open(self) -> McapChunkWriter:
         if self._finished:
             raise HarnessError(f"{self.path}: the trial log is finished; nothing more can be written")
         if self._writer is not None:
             return self._writer
         self._file = open(self.path, "wb")  # noqa: SIM115 - closed in finish()
-        writer = self._writer = Writer(self._file, chunk_size=self.chunk_size, compression=self._compression)
-        writer.start(profile="", library="lf-transport-bench")
+        writer = self._writer = McapChunkWriter(self._file, chunk_size=self.chunk_size, compression=self._compression)
         schema_ids: dict[str, int] = {}
         all_schemas = {**FOXGLOVE_SCHEMAS, **HARNESS_SCHEMAS}
         for topic, schema_name in CHANNELS.items():
             if schema_name not in schema_ids:
-                data = json.dumps(all_schemas[schema_name]).encode()
+                data = json.dumps(all_schemas[schema_name]).encode()  # as the library writer's files had it
                 schema_ids[schema_name] = writer.register_schema(schema_name, "jsonschema", data)
             self._channels[topic] = writer.register_channel(topic, "json", schema_ids[schema_name])
         self._last_flush_wall = time.monotonic()
         return writer
 
     def _write(self, topic: str, log_ns: int, message: dict[str, Any]) -> None:
-        writer = self._open()
-        data = json.dumps(message, separators=(",", ":"), allow_nan=False).encode()
-        wall_ns = self.wall_start_ns + log_ns  # log_ns is trial time; the file's clock is the wall clock
-        writer.add_message(self._channels[topic], wall_ns, data, wall_ns)
-        self._last_log_ns = max(self._last_log_ns, log_ns)
-        self.messages_written += 1
+        data = _ENCODE(message).encode()
+        # log_ns is trial time; the file's clock is the wall clock
+        self._open().add_message(self._channels[topic], self.wall_start_ns + log_ns, data)
+        self._wrote(log_ns, 1)
+
+    def _wrote(self, log_ns: int, count: int) -> None:
+        if log_ns > self._last_log_ns:
+            self._last_log_ns = log_ns
+        self.messages_written += count
 
     def _log(self, ns: int, level: str, message: str) -> None:
         self._write("/events", ns, {
