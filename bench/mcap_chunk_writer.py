@@ -17,6 +17,8 @@ import struct
 import zlib
 from typing import IO
 
+import zstandard  # the mcap library's own dependency for zstd chunks
+
 from methods.errors import check_choice
 
 __all__ = ["MAGIC", "McapChunkWriter"]
@@ -56,8 +58,6 @@ class McapChunkWriter:
         self._chunk_size = int(chunk_size)
         self._compression = "" if compression == "none" else compression
         if self._compression:
-            import zstandard  # mcap's own zstd dependency
-
             self._compress = zstandard.ZstdCompressor().compress
         self._offset = 0
         self._schemas: list[bytes] = []
@@ -97,6 +97,20 @@ class McapChunkWriter:
         index += (log_time_ns, len(chunk))
         chunk += _MESSAGE_HEAD.pack(_MESSAGE, 22 + len(data), channel_id, 0, log_time_ns, log_time_ns)
         chunk += data
+        if len(chunk) > self._chunk_size:
+            self._close_chunk()
+
+    def add_messages(self, channel_id: int, log_time_ns: int, data: list[bytes]) -> None:
+        """Append several messages of one channel and one log time [ns] (the order kept)."""
+        chunk = self._chunk
+        index = self._index.get(channel_id)
+        if index is None:
+            index = self._index[channel_id] = []
+        pack = _MESSAGE_HEAD.pack
+        for item in data:
+            index += (log_time_ns, len(chunk))
+            chunk += pack(_MESSAGE, 22 + len(item), channel_id, 0, log_time_ns, log_time_ns)
+            chunk += item
         if len(chunk) > self._chunk_size:
             self._close_chunk()
 

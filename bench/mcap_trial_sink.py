@@ -124,7 +124,7 @@ class McapTrialSink:
         self,
         path: Path,
         *,
-        chunk_size: int = 16 * 1024,
+        chunk_size: int = 64 * 1024,
         flush_period_s: float = 0.5,
         derive_events: bool = True,
         chain: ArmLinkChain | None = None,
@@ -208,9 +208,7 @@ class McapTrialSink:
     def _write_scene(self, encoded: EncodedStep, ns: int) -> None:
         """The moving part of the 3-D scene: base and joint transforms, the rod."""
         writer, wall_ns = self._open(), self.wall_start_ns + ns
-        channel = self._channels["/tf"]
-        for data in encoded.transforms:
-            writer.add_message(channel, wall_ns, data)
+        writer.add_messages(self._channels["/tf"], wall_ns, encoded.transforms)
         writer.add_message(self._channels["/scene/rod"], wall_ns, encoded.rod)  # type: ignore[arg-type]
         self._wrote(ns, len(encoded.transforms) + 1)
         self._last_scene_ns = ns
