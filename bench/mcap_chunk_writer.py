@@ -4,11 +4,12 @@ The `mcap` library's `Writer` builds a record object and packs six fields one ca
 message (about 8 µs a message here); a trial writes 14 messages a control step. This writer
 appends each message to the open chunk with one `struct` pack, keeps the chunk's message index as
 flat lists and builds every other record once per chunk or once per file. The file it writes is a
-standard MCAP file (https://mcap.dev/spec): header; schemas and channels in the data section as
-they are registered; chunks (zstd or uncompressed), each followed by its message indexes; data
-end; a summary (schemas, channels, statistics, chunk indexes) with its summary offsets; footer
-with the summary's CRC. The tests hold it to the library's readers (indexed and streaming, CRCs
-checked). Messages carry ``publish_time = log_time`` and sequence 0, as the sink always wrote them.
+standard MCAP file (https://mcap.dev/spec): header; chunks (zstd or uncompressed), each followed
+by its message indexes, the first holding the schemas and channels as they were registered (where
+the library's writer puts them too); data end; a summary (schemas, channels, statistics, chunk
+indexes) with its summary offsets; footer with the summary's CRC. The tests hold it to the
+library's readers (indexed and streaming, CRCs checked). Messages carry ``publish_time = log_time``
+and sequence 0, as the sink always wrote them.
 """
 
 from __future__ import annotations
@@ -72,20 +73,20 @@ class McapChunkWriter:
         self._emit(MAGIC + _record(_HEADER, _string("") + _string(library)))
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
-        """Write a schema record now; returns its id (1, 2, ...)."""
+        """Add a schema record to the open chunk (and to the summary); returns its id (1, 2, ...)."""
         schema_id = len(self._schemas) + 1
         body = struct.pack("<H", schema_id) + _string(name) + _string(encoding) + struct.pack("<I", len(data)) + data
         self._schemas.append(_record(_SCHEMA, body))
-        self._emit(self._schemas[-1])
+        self._chunk += self._schemas[-1]
         return schema_id
 
     def register_channel(self, topic: str, message_encoding: str, schema_id: int) -> int:
-        """Write a channel record (no metadata) now; returns its id (1, 2, ...)."""
+        """Add a channel record (no metadata) to the open chunk (and to the summary); returns its id (1, 2, ...)."""
         channel_id = len(self._channels) + 1
         body = struct.pack("<HH", channel_id, schema_id) + _string(topic) + _string(message_encoding) \
             + struct.pack("<I", 0)
         self._channels.append(_record(_CHANNEL, body))
-        self._emit(self._channels[-1])
+        self._chunk += self._channels[-1]
         return channel_id
 
     def add_message(self, channel_id: int, log_time_ns: int, data: bytes) -> None:
@@ -115,7 +116,7 @@ class McapChunkWriter:
             self._close_chunk()
 
     def flush(self) -> None:
-        """Close the open chunk (if it holds a message), write it and flush the stream."""
+        """Close the open chunk (unless it is empty), write it and flush the stream."""
         self._close_chunk()
         self._stream.flush()
 
@@ -155,14 +156,15 @@ class McapChunkWriter:
                            len(self._chunk_indexes), self._start_ns or 0, self._end_ns, len(counts)) + counts
 
     def _close_chunk(self) -> None:
-        if not self._index:
+        if not self._chunk:
             return
         data = bytes(self._chunk)
         index, self._index, self._chunk = self._index, {}, bytearray()
         times = [t for entries in index.values() for t in entries[::2]]
-        start, end = min(times), max(times)
-        self._start_ns = start if self._start_ns is None else min(self._start_ns, start)
-        self._end_ns = max(self._end_ns, end)
+        start, end = (min(times), max(times)) if times else (0, 0)  # a chunk of schemas and channels only
+        if times:
+            self._start_ns = start if self._start_ns is None else min(self._start_ns, start)
+            self._end_ns = max(self._end_ns, end)
         records = self._compress(data) if self._compression else data
         body = struct.pack("<QQQI", start, end, len(data), zlib.crc32(data)) + _string(self._compression) \
             + struct.pack("<Q", len(records))

@@ -80,6 +80,10 @@ def test_streaming_reader_checks_every_chunk_crc_and_reaches_the_footer():
     _write_mine(stream, _messages(), flush_every=50)
     records = list(StreamReader(io.BytesIO(stream.getvalue()), validate_crcs=True).records)
     assert isinstance(records[-1], Footer)
+    kinds = [type(r).__name__ for r in records]
+    assert kinds[:6] == ["Header", "Schema", "Channel", "Channel", "Channel", "Message"]  # all in the first chunk
+    header_length = struct.unpack_from("<Q", stream.getvalue(), len(MAGIC) + 1)[0]
+    assert stream.getvalue()[len(MAGIC) + 9 + header_length] == 0x06  # compressed with it, as the library does
     assert [(m.channel_id, m.log_time, m.data) for m in records if isinstance(m, Message)] == _messages()
 
 
