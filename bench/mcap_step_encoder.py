@@ -180,7 +180,7 @@ class StepEncoder:
         rod = None
         if scene:
             transforms = self._transforms_of(record, stamp, robots, joints)
-            rod = self._rod_of(record, stamp)
+            rod = self._rod_of(record, stamp, ends)
         return EncodedStep(transforms, rod, commands.encode(), state.encode(), metrics.encode())
 
     def _transforms_of(self, record: StepRecord, stamp: str, robots: list[list[str]],
@@ -196,10 +196,9 @@ class StepEncoder:
                 values += (stamp, ax * sh, ay * sh, az * sh, math.cos(h))
         return (self._transforms % tuple(values)).encode().split(b"\n")
 
-    def _rod_of(self, record: StepRecord, stamp: str) -> bytes:
-        a, b = (np.asarray(r.ee, dtype=float) for r in record.robots)
-        span = b - a
-        length = math.sqrt(float(span.dot(span)))  # np.linalg.norm's arithmetic for a vector
+    def _rod_of(self, record: StepRecord, stamp: str, ends: list[list[float]]) -> bytes:
+        span = np.subtract(record.robots[1].ee, record.robots[0].ee, dtype=float)
+        length = math.sqrt(float(span.dot(span)))  # np.linalg.norm's arithmetic for a vector (BLAS's dot)
         if length < 1e-9 or not math.isfinite(length):
             return (self._rod_empty % stamp).encode()
         error = abs(float(record.load_length_error_m))
@@ -207,8 +206,10 @@ class StepEncoder:
             red = min(max((error - ROD_GREEN_M) / (ROD_RED_M - ROD_GREEN_M), 0.0), 1.0)
         else:
             red = 1.0
-        dx, dy, dz = (span / length).tolist()
-        values = [*((a + b) / 2).tolist()[:3], *z_to_floats(dx, dy, dz), length, float(red), float(1.0 - 0.7 * red)]
+        dx, dy, dz = (d / length for d in span.tolist())  # float arithmetic is NumPy's, element by element
+        a, b = ends[0], ends[1]
+        values = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2, *z_to_floats(dx, dy, dz), length,
+                  float(red), float(1.0 - 0.7 * red)]
         check_finite(values, "/scene/rod")
         return (self._rod % (stamp, *values)).encode()
 
