@@ -1,13 +1,15 @@
 """The JSON of the messages a trial log writes every control step, formatted straight from the step record.
 
-`bench.mcap_messages` builds each message as a dict and the sink's encoder turns it into JSON: about
-25 µs a step for the dicts alone, then the encoder walks every key again. Here each message is one
-``%`` template built once (keys, frame names and constants already encoded) with the step's numbers
-put in by ``repr``, which is what `json` itself writes for a float. The bytes are the same as
-``json.dumps(dict, separators=(",", ":"), allow_nan=False)`` of `bench.mcap_messages`'s dict, to the
-byte (`tests/bench/test_mcap_step_encoder.py` holds the two to each other), and a NaN or infinity where
-the dict has a plain float is a `ValueError`, as it is there; where the dict has ``null`` for one
-(`mcap_messages.scalar`), so does this.
+`bench.mcap_messages` builds each message as a dict, and the JSON encoder then walks every key again:
+over the default trial's 456 steps, 74 ms against 33 ms for this (same run, one core). Here each
+message is one ``%`` template built once (keys, frame names and constants already encoded) with the
+step's numbers put in by ``repr``, which is what `json` itself writes for a float; a number that
+several messages carry is repr'd once. The bytes are the same as ``json.dumps(dict, separators=(",",
+":"), allow_nan=False)`` of `bench.mcap_messages`'s dict, to the byte
+(`tests/bench/test_mcap_step_encoder.py` holds the two to each other), and a NaN or infinity where
+the dict has a plain float is a `ValueError`, as it is there; where the dict writes ``null`` for
+one (solve times, signals), so does this. What is left is mostly ``repr`` itself (CPython's dtoa:
+about half the sink's instructions).
 
 Messages: the moving ``/tf`` transforms, ``/scene/rod``, ``/commands``, ``/state``, ``/metrics/step``.
 Lengths in [m], angles in [rad], times in [s], stamps in [ns] as ``{sec, nsec}``.
@@ -54,7 +56,7 @@ def _floats(values: object) -> list[float]:
 
 
 def _nullable(value: float) -> str:
-    """A float as `mcap_messages.scalar` writes it: its repr, or ``null`` when not finite."""
+    """A float as the reference dicts write it: its repr, or ``null`` when not finite."""
     f = float(value)
     return repr(f) if math.isfinite(f) else "null"
 
