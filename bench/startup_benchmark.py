@@ -45,9 +45,10 @@ WITH_COMPOSITION = "... + one composition of the config"
 
 
 def _timed(command: list[str], root: Path) -> float:
+    """Wall time [s] of ``command`` run from ``root`` (``python -m`` imports the working directory's code first)."""
     env = dict(os.environ, PYTHONPATH=str(root))
     tic = time.perf_counter()
-    subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    subprocess.run(command, env=env, cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
     return time.perf_counter() - tic
 
 
