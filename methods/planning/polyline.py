@@ -9,6 +9,8 @@ import numpy as np
 
 from methods.errors import ConfigError
 
+_FLOAT64 = np.dtype(np.float64)
+
 
 class Projection(NamedTuple):
     """The nearest point of a polyline to a query point.
@@ -68,7 +70,10 @@ class Polyline:
         n_seg = len(self._delta_rows)
         last = n_seg - 1 if last is None else min(last, n_seg - 1)
         first = max(0, min(first, last))
-        q = np.asarray(query, dtype=float)[:axes].tolist()
+        if type(query) is np.ndarray and query.dtype is _FLOAT64 and query.ndim == 1:
+            q = query.tolist()[:axes]  # the loop's points: the same floats as the conversion below
+        else:
+            q = np.asarray(query, dtype=float)[:axes].tolist()
         if last < 0 or len(q) != axes or axes not in (2, 3) or axes > len(self._delta_rows[0]):
             # a negative ``last`` slices from the end, a short query broadcasts: NumPy's rules decide
             return self._project_arrays(np.asarray(q), first, last, axes)
@@ -78,42 +83,45 @@ class Polyline:
             pairs = zip(self._start_rows, self._delta_rows, strict=True)
             rows = self._rows_by_axes[axes] = [(*a[:axes], *d[:axes], _dot(d, d, axes)) for a, d in pairs]
         # a scalar loop with the vectorised form's arithmetic (`_dot`, the foot clamped to its
-        # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments
+        # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments.
+        # A NaN distance can only be np.argmin's answer if it is the first NaN: it is kept and the
+        # search ends; otherwise the first strictly nearer segment replaces the best.
         best, best_t, best_dist = first, 0.0, math.nan
         if axes == 2:
             qx, qy = q
-            for i in range(first, last + 1):
-                ax, ay, dx, dy, ll = rows[i]
+            for i, (ax, ay, dx, dy, ll) in enumerate(rows[first : last + 1], first):
                 t = 0.0
                 if ll > 0.0:
                     t = ((qx - ax) * dx + (qy - ay) * dy) / ll
                     t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)  # np.clip's answer, NaN and -0.0 kept
                 gx, gy = ax + t * dx - qx, ay + t * dy - qy
                 dist = math.sqrt(gx * gx + gy * gy)
-                if i == first or dist < best_dist:
+                if dist < best_dist:
                     best, best_t, best_dist = i, t, dist
-                elif dist != dist:  # NaN: np.argmin's answer is the first one
+                elif i == first or dist != dist:
                     best, best_t, best_dist = i, t, dist
-                if best_dist != best_dist:
-                    break
+                    if dist != dist:
+                        break
         else:
             qx, qy, qz = q
-            for i in range(first, last + 1):
-                ax, ay, az, dx, dy, dz, ll = rows[i]
+            for i, (ax, ay, az, dx, dy, dz, ll) in enumerate(rows[first : last + 1], first):
                 t = 0.0
                 if ll > 0.0:
                     t = (((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll
                     t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
                 gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
                 dist = math.sqrt(gx * gx + gy * gy + gz * gz)
-                if i == first or dist < best_dist:
+                if dist < best_dist:
                     best, best_t, best_dist = i, t, dist
-                elif dist != dist:
+                elif i == first or dist != dist:
                     best, best_t, best_dist = i, t, dist
-                if best_dist != best_dist:
-                    break
+                    if dist != dist:
+                        break
         a, d = self._start_rows[best], self._delta_rows[best]
-        point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
+        if len(a) == 3:
+            point = np.array([a[0] + best_t * d[0], a[1] + best_t * d[1], a[2] + best_t * d[2]])
+        else:
+            point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
         return Projection(point, best, best_t, best_dist)
 
     def _project_arrays(self, q: np.ndarray, first: int, last: int, axes: int) -> Projection:

@@ -141,7 +141,15 @@ class LeaderSelection:
         return LeaderDecision(self._leader, False, (0.0, 0.0))
 
     def leader_index(self, targets: tuple[int, int], predicted_error_m: tuple[float, float] | None = None) -> int:
-        """`update` for callers that only need the leader's index (0 = robot1, 1 = robot2)."""
+        """`update` for callers that only need the leader's index (0 = robot1, 1 = robot2).
+
+        A fixed leader (``mode`` robot1 or robot2) is returned without the curvature `update`
+        reports beside it: the loop asks every period and only auto mode reads it.
+        """
+        if self.mode != "auto":
+            if self._turn_cum is None:
+                raise ConfigError("leader", "curvature() called before reset()")
+            return self._leader
         return self.update(targets, predicted_error_m).leader
 
     def curvature(self, targets: tuple[int, int]) -> tuple[float, float]:

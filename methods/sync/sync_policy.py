@@ -8,9 +8,11 @@ from typing import Protocol
 import numpy as np
 
 from methods.errors import ConfigError
+from methods.quick_init import quick_init
 
 
-@dataclass(frozen=True)
+@quick_init
+@dataclass(frozen=True, slots=True)
 class SyncDecision:
     """The policy's word for the next control period.
 

@@ -56,3 +56,21 @@ def test_scalar_projection_is_the_vectorised_one_to_the_bit():
             ref = line._project_arrays(q[:axes], lo, min(last, line.n_segments - 1), axes)
             assert np.array_equal(fast.point, ref.point) and fast.segment == ref.segment
             assert fast.fraction == ref.fraction and fast.distance == ref.distance
+
+
+@pytest.mark.parametrize("dims", [2, 3])
+def test_scalar_projection_keeps_numpys_ties_and_nans(dims):
+    """Equal distances keep the first segment, a NaN coordinate gives np.argmin's first NaN, as the array form."""
+    # a zigzag whose every vertex is as far from the axis y = 0.5 as the next: exact ties in x-y
+    w = np.array([[float(i), float(i % 2), 0.1 * i][:dims] for i in range(8)])
+    line = Polyline(w)
+    queries = [np.array([x, 0.5, 0.3][:dims]) for x in (0.5, 1.0, 2.0, 3.5, 6.0)]
+    queries += [np.array([np.nan, 0.5, 0.3][:dims]), np.array([2.0, np.nan, 0.0][:dims])]
+    queries += [np.array([np.inf, 0.5, 0.3][:dims]), np.array([2.0, 0.5, np.nan][:dims])]
+    for q in queries:
+        for axes in range(2, dims + 1):
+            for first, last in ((0, 6), (2, 5), (3, 3)):
+                fast = line.project(q, first, last, axes)
+                ref = line._project_arrays(q[:axes], first, last, axes)
+                assert np.array_equal(fast.point, ref.point, equal_nan=True) and fast.segment == ref.segment
+                assert np.array_equal([fast.fraction, fast.distance], [ref.fraction, ref.distance], equal_nan=True)

@@ -154,3 +154,14 @@ def test_outside_criterion_is_the_mirror_of_inside():
     outside = [d.leader for d in run(LeaderSelection("auto", criterion="outside", min_dwell_steps=3), targets)]
     turning = slice(15, 25)  # inside the first (left) turn
     assert set(inside[turning]) == {0} and set(outside[turning]) == {1}
+
+
+@pytest.mark.parametrize("mode", ["robot1", "robot2"])
+def test_fixed_leader_index_is_updates_leader_and_needs_a_reset(mode):
+    targets, _ = s_curve()
+    with pytest.raises(ConfigError, match="before reset"):
+        LeaderSelection(mode).leader_index((1, 1))
+    fast, full = LeaderSelection(mode, targets), LeaderSelection(mode, targets)
+    for p in range(1, targets.shape[1]):
+        assert fast.leader_index((p, p)) == full.update((p, p)).leader == (0 if mode == "robot1" else 1)
+    assert fast.switches == full.switches == 0
