@@ -46,14 +46,17 @@ def compute_metrics(
     if not records:
         return metrics | {k: float("nan") for k in _ERROR_KEYS}
     err = np.array([r.load_length_error_m for r in records])
+    # one pass: each robot's tracking error, and the leader's and the follower's in step order
     leader_err, follower_err = [], []
-    per_robot = [[], []]
+    per_robot: list[list[float]] = [[], []]
     for r in records:
-        leader = next((a for a, robot in enumerate(r.robots) if robot.is_leader), leader_slot)
-        for a, robot in enumerate(r.robots):
-            e = robot.tracking_error_m
-            per_robot[a].append(e)
-            (leader_err if a == leader else follower_err).append(e)
+        r1, r2 = r.robots
+        e1, e2 = r1.tracking_error_m, r2.tracking_error_m
+        per_robot[0].append(e1)
+        per_robot[1].append(e2)
+        leader = 0 if r1.is_leader else (1 if r2.is_leader else leader_slot)  # the first that leads
+        (leader_err if leader == 0 else follower_err).append(e1)
+        (leader_err if leader == 1 else follower_err).append(e2)
     metrics |= {
         "load_length_error_max_m": float(np.max(np.abs(err))),
         "load_length_error_rms_m": _rms(err),
@@ -78,26 +81,33 @@ def compute_metrics(
         if ref:
             metrics[f"reference_error_robot{a + 1}_rms_m"] = _rms(ref)
             metrics[f"reference_error_robot{a + 1}_max_m"] = _max(ref)
+    after_reset = records[1:]
+    stopped = ([r.robots[0].stopped for r in after_reset], [r.robots[1].stopped for r in after_reset])
     stops = 0
     stopped_steps = 0
     for a in range(2):
-        flags = np.array([r.robots[a].stopped for r in records[1:]], dtype=bool)
+        flags = np.array(stopped[a], dtype=bool)
         stopped_steps += int(flags.sum())
         stops += int(np.count_nonzero(flags[1:] & ~flags[:-1]) + (1 if flags.size and flags[0] else 0))
     metrics["stop_events"] = stops
     metrics["stopped_time_s"] = stopped_steps * dt_s
-    for role, attr in (("leader", "ik_time_leader_s"), ("follower", "ik_time_follower_s")):
-        times = np.array([getattr(r, attr) for r in records[1:]], dtype=float)
+    for role, values in (
+        ("leader", [r.ik_time_leader_s for r in after_reset]),
+        ("follower", [r.ik_time_follower_s for r in after_reset]),
+    ):
+        times = np.array(values, dtype=float)
         times = times[np.isfinite(times)]
         metrics[f"ik_{role}_time_median_s"] = float(np.median(times)) if times.size else float("nan")
         metrics[f"ik_{role}_time_p95_s"] = float(np.percentile(times, 95)) if times.size else float("nan")
         metrics[f"ik_{role}_time_max_s"] = float(np.max(times)) if times.size else float("nan")
-    control = np.array([r.control_time_s for r in records[1:]], dtype=float)
+    control = np.array([r.control_time_s for r in after_reset], dtype=float)
     control = control[np.isfinite(control)]
     metrics["control_time_mean_s"] = float(np.mean(control)) if control.size else float("nan")
     metrics["control_time_max_s"] = float(np.max(control)) if control.size else float("nan")
-    v = np.array([[r.robots[a].v_cmd for a in range(2)] for r in records[1:]]) if len(records) > 1 else np.zeros((0, 2))
-    metrics["zero_speed_steps"] = int(np.count_nonzero(np.all(np.abs(v) < 1e-9, axis=1))) if v.size else 0
+    # a step at zero speed: both robots' commanded |v| below 1e-9 m/s
+    metrics["zero_speed_steps"] = sum(
+        1 for r in after_reset if abs(r.robots[0].v_cmd) < 1e-9 and abs(r.robots[1].v_cmd) < 1e-9
+    )
     return metrics
 
 
