@@ -10,6 +10,9 @@ import numpy as np
 from methods.errors import ConfigError
 
 _FLOAT64 = np.dtype(np.float64)
+#: A segment is skipped when its distance's lower bound exceeds the best by this much of the
+#: coordinates' scale: some thousand times the round-off of either figure, so it cannot be nearer.
+_BOUND_MARGIN = 1e-12
 
 
 class Projection(NamedTuple):
@@ -48,6 +51,11 @@ class Polyline:
         self._start_rows = self._starts.tolist()
         self._delta_rows = self._deltas.tolist()
         self._rows_by_axes: dict[int, list[tuple[float, ...]]] = {}
+        # 3-D searches start at the last 3-D answer and skip what cannot be nearer (`_nearest_3d`)
+        self._mids_3d: list[tuple[float, float, float]] | None = None
+        self._half_3d = 0.0
+        self._extent = float(np.max(np.abs(w))) if w.size else 0.0
+        self._hint_3d = 0
 
     @property
     def n_segments(self) -> int:
@@ -103,6 +111,12 @@ class Polyline:
                     if dist != dist:
                         break
         else:
+            found = self._nearest_3d(rows, q, first, last)
+            if found is not None:
+                best, best_t, best_dist = found
+                a, d = self._start_rows[best], self._delta_rows[best]
+                point = np.array([a[0] + best_t * d[0], a[1] + best_t * d[1], a[2] + best_t * d[2]])
+                return Projection(point, best, best_t, best_dist)
             qx, qy, qz = q
             for i, (ax, ay, az, dx, dy, dz, ll) in enumerate(rows[first : last + 1], first):
                 t = 0.0
@@ -123,6 +137,58 @@ class Polyline:
         else:
             point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
         return Projection(point, best, best_t, best_dist)
+
+    def _nearest_3d(
+        self, rows: list[tuple[float, ...]], q: list[float], first: int, last: int
+    ) -> tuple[int, float, float] | None:
+        """The ordered 3-D search's (segment, fraction, distance), found from the last answer outwards.
+
+        The segment of the previous 3-D answer is computed first (a point moving along the curve
+        is found there again); any other segment is skipped where a lower bound of its distance,
+        |q - midpoint| minus the longest half segment, exceeds the best distance so far by more
+        than round-off: it can neither be nearer nor tie. The others are computed with the
+        ordered search's arithmetic; the nearest wins, the lower index on a tie. None where the
+        ordered search must decide: a coordinate or a distance that is not finite.
+        """
+        qx, qy, qz = q
+        scale = abs(qx) + abs(qy) + abs(qz) + self._extent
+        if not scale < math.inf:
+            return None
+        mids = self._mids_3d
+        if mids is None:
+            mids = self._mids_3d = [(a[0] + 0.5 * d[0], a[1] + 0.5 * d[1], a[2] + 0.5 * d[2])
+                                    for a, d in zip(self._start_rows, self._delta_rows, strict=True)]
+            self._half_3d = 0.5 * math.sqrt(max(r[6] for r in rows))
+        slack = self._half_3d + _BOUND_MARGIN * scale
+        best = start = min(max(self._hint_3d, first), last)
+        best_t, best_dist = self._foot_3d(rows[start], qx, qy, qz)
+        if best_dist != best_dist:
+            return None
+        reach = (best_dist + slack) ** 2
+        for i in range(first, last + 1):
+            mx, my, mz = mids[i]
+            ex, ey, ez = qx - mx, qy - my, qz - mz
+            if ex * ex + ey * ey + ez * ez > reach or i == start:
+                continue
+            t, dist = self._foot_3d(rows[i], qx, qy, qz)
+            if dist < best_dist or (dist == best_dist and i < best):
+                best, best_t, best_dist = i, t, dist
+                reach = (best_dist + slack) ** 2
+            elif dist != dist:
+                return None
+        self._hint_3d = best
+        return best, best_t, best_dist
+
+    @staticmethod
+    def _foot_3d(row: tuple[float, ...], qx: float, qy: float, qz: float) -> tuple[float, float]:
+        """Fraction and distance of the foot of (qx, qy, qz) on one segment's row, the ordered search's arithmetic."""
+        ax, ay, az, dx, dy, dz, ll = row
+        t = 0.0
+        if ll > 0.0:
+            t = (((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll
+            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
+        return t, math.sqrt(gx * gx + gy * gy + gz * gz)
 
     def _project_arrays(self, q: np.ndarray, first: int, last: int, axes: int) -> Projection:
         """`project` over arrays, for the inputs whose meaning NumPy's slicing and broadcasting decide."""

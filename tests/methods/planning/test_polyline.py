@@ -74,3 +74,24 @@ def test_scalar_projection_keeps_numpys_ties_and_nans(dims):
                 ref = line._project_arrays(q[:axes], first, last, axes)
                 assert np.array_equal(fast.point, ref.point, equal_nan=True) and fast.segment == ref.segment
                 assert np.array_equal([fast.fraction, fast.distance], [ref.fraction, ref.distance], equal_nan=True)
+
+
+def test_search_from_the_last_answer_keeps_the_first_of_a_tie_and_skips_nothing_nearer():
+    """The 3-D search starts where the last one ended: a tie with an earlier segment still goes to it."""
+    line = Polyline(np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0]]))
+    assert line.project(np.array([0.9, 0.2, 0.0]), 0, 2, axes=3).segment == 1  # the search now starts at 1
+    tie = line.project(np.array([0.0, 0.5, 0.3]), 0, 2, axes=3)  # mirror images: segments 0 and 1 tie
+    ref = line._project_arrays(np.array([0.0, 0.5, 0.3]), 0, 2, 3)
+    assert tie.segment == ref.segment == 0 and np.array_equal(tie.point, ref.point) and tie.distance == ref.distance
+    # a walk along a long curve, its windows around each answer: every answer the array form's
+    rng = np.random.default_rng(5)
+    w = np.cumsum(rng.normal(scale=0.25, size=(60, 3)), axis=0)
+    line, seg = Polyline(w), 0
+    for k in range(400):
+        q = w[min(k // 7, 58)] + rng.normal(scale=0.2 if k % 5 else 2.0, size=3)
+        fast = line.project(q, seg - 3, seg + 6, axes=3)
+        lo, hi = max(0, seg - 3), min(seg + 6, line.n_segments - 1)
+        ref = line._project_arrays(q, lo, hi, 3)
+        assert (fast.segment, fast.fraction, fast.distance) == (ref.segment, ref.fraction, ref.distance)
+        assert np.array_equal(fast.point, ref.point)
+        seg = fast.segment
