@@ -215,7 +215,9 @@ class Trial:
             latency.reset([RobotCommand.stop(q) for q in joints0])
             records.append(recorder.record(0, reading, None, controller.step(reading.time_s)))
             _emit(sinks, records[-1])
-            controller.observe(Observation.of(reading), first=True)
+            observed = Observation.of(reading)
+            controller.observe(observed, first=True)
+            delayed = latency.steps > 0  # without latency the controller is handed what it observed
             for k in range(1, n_max + 1):
                 if reading.failure:
                     failure = reading.failure
@@ -223,7 +225,7 @@ class Trial:
                 if controller.done:
                     break
                 t0 = time.perf_counter()
-                commands = controller.commands(latency.observation(reading))
+                commands = controller.commands(latency.observation(reading) if delayed else observed)
                 latency.sent(commands)
                 control_time = time.perf_counter() - t0
                 for event in controller.take_events():
@@ -231,7 +233,8 @@ class Trial:
                 reading = backend.step(commands)
                 records.append(recorder.record(k, reading, commands, controller.step(reading.time_s), control_time))
                 _emit(sinks, records[-1])
-                controller.observe(Observation.of(reading))
+                observed = Observation.of(reading)
+                controller.observe(observed)
                 failure = _check_abort(self, records[-1]) or controller.failure
                 if failure:
                     break
@@ -269,45 +272,33 @@ class _StepRecorder:
         control_time: float = float("nan"),
     ) -> StepRecord:
         """Step ``k``'s record from the backend's reading and what the controller decided."""
-        robots = []
-        for a in range(2):
-            state = reading.robots[a]
-            back, ahead = PROJECTION_WINDOW
-            proj = self.curves[a].project(
-                state.ee_position, first=self.segments[a] - back, last=self.segments[a] + ahead, axes=3
-            )
-            self.segments[a] = proj.segment
-            cmd = commands[a] if commands is not None else None
-            robots.append(
-                RobotStepRecord(
-                    pose=state.pose,
-                    pose_true=state.pose_true,
-                    v_cmd=cmd.v if cmd else 0.0,
-                    omega_cmd=cmd.omega if cmd else 0.0,
-                    joints=state.joints,
-                    joints_cmd=step.joints_cmd[a],
-                    ee=state.ee_position,
-                    ee_desired=proj.point,
-                    target_index=step.targets[a] if step.targets is not None else proj.segment + 1,
-                    stopped=step.stopped[a],
-                    is_leader=step.leader is not None and a == step.leader,
-                    ee_reference=None if step.references is None else step.references[a],
-                    v_measured=state.v,
-                    omega_measured=state.omega,
-                )
-            )
-        gap = robots[0].ee - robots[1].ee
+        state0, state1 = reading.robots
+        cmd0, cmd1 = (None, None) if commands is None else commands
+        robot0, robot1 = self._robot(0, state0, cmd0, step), self._robot(1, state1, cmd1, step)
+        gap = robot0.ee - robot1.ee
         length = math.sqrt(float(gap.dot(gap)))  # np.linalg.norm's arithmetic, without its dispatch
+        ik_leader, ik_follower = step.ik_time_s
         return StepRecord(
-            step=k,
-            time_s=reading.time_s,
-            robots=(robots[0], robots[1]),
-            load_length_m=length,
-            load_length_error_m=length - self.load_length_m,
-            ik_time_leader_s=step.ik_time_s[0],
-            ik_time_follower_s=step.ik_time_s[1],
-            control_time_s=control_time,
-            signals=dict(reading.signals),
+            k, reading.time_s, (robot0, robot1), length, length - self.load_length_m, ik_leader, ik_follower,
+            control_time, dict(reading.signals),
+        )
+
+    def _robot(self, a: int, state: Any, cmd: RobotCommand | None, step: ControllerStep) -> RobotStepRecord:
+        """Robot ``a``'s part of the record; its desired point is searched near its last one."""
+        back, ahead = PROJECTION_WINDOW
+        segment = self.segments[a]
+        proj = self.curves[a].project(state.ee_position, segment - back, segment + ahead, 3)
+        self.segments[a] = proj.segment
+        targets, references = step.targets, step.references
+        # RobotStepRecord's fields in order: positional arguments cost less than fourteen keywords
+        return RobotStepRecord(
+            state.pose, state.pose_true,
+            cmd.v if cmd else 0.0, cmd.omega if cmd else 0.0,  # v_cmd, omega_cmd
+            state.joints, step.joints_cmd[a], state.ee_position, proj.point,  # joints, joints_cmd, ee, ee_desired
+            targets[a] if targets is not None else proj.segment + 1,  # target_index
+            step.stopped[a], step.leader is not None and a == step.leader,  # stopped, is_leader
+            None if references is None else references[a],  # ee_reference
+            state.v, state.omega,  # v_measured, omega_measured
         )
 
 

@@ -35,5 +35,8 @@ class BaseController(Protocol):
         ...
 
     def command(self, pose: Pose2D, target_xy: np.ndarray, target_index: int) -> BaseVelocity:
-        """Return the command for the next period toward ``target_xy`` [m] (waypoint ``target_index``)."""
+        """Return the command for the next period toward ``target_xy`` [m] (waypoint ``target_index``).
+
+        ``target_xy`` is (x, y): a (2,) array or any pair of floats (the controller passes a list).
+        """
         ...

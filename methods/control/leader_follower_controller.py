@@ -74,6 +74,7 @@ class LeaderFollowerController:
     ) -> None:
         self.waypoints = np.asarray(waypoints, dtype=float)
         self.targets = np.asarray(base_targets, dtype=float)
+        self._target_rows = self.targets.tolist()  # [robot][p] -> [x, y]: the same floats, read without NumPy
         self.curves = list(curves)
         self.bases = list(bases)
         self.sync = sync
@@ -124,49 +125,57 @@ class LeaderFollowerController:
 
     def commands(self, observation: Observation) -> list[RobotCommand]:
         """Algorithms 1 and 2 for one period."""
-        robots = observation.robots
-        velocities = []
-        for a in range(2):
-            if self.decision.stopped[a]:
-                velocities.append((0.0, 0.0))
-                continue
-            p = self.decision.targets[a]
-            v, omega = self.bases[a].command(robots[a].pose, self.targets[a, p], p)
-            scale = self.decision.speed_scale[a]
-            v, omega = v * scale, (omega * scale if self.bases[a].turn_rate_scales_with_speed else omega)
-            velocities.append(self.drive.limit(v, omega))
+        r0, r1 = observation.robots
+        decision = self.decision
+        velocities = (self._base_velocity(0, r0.pose, decision), self._base_velocity(1, r1.pose, decision))
         # The paper's forward kinematics g^B predicts where each base will be after this period;
         # the arms are solved for that pose so base and arm commands leave together.
-        predicted = tuple(
-            self.drive.predict(r.pose, (r.v, r.omega), velocities[a], self.dt_s, self.drives_ramp)
-            for a, r in enumerate(robots)
+        predict, dt, ramps = self.drive.predict, self.dt_s, self.drives_ramp
+        predicted = (
+            predict(r0.pose, (r0.v, r0.omega), velocities[0], dt, ramps),
+            predict(r1.pose, (r1.v, r1.omega), velocities[1], dt, ramps),
         )
-        q_prev = [robots[a].joints for a in range(2)]
+        q_prev = (r0.joints, r1.joints)
         if self.predict_roles:
             # leader=auto by predicted tracking error: solve Algorithm 2 both ways, keep the better
-            options = {lead: self._solve(predicted, q_prev, self.dt_s, lead) for lead in (0, 1)}
+            options = {lead: self._solve(predicted, q_prev, dt, lead) for lead in (0, 1)}
             costs = tuple(
                 options[lead].leader.target_residual_m + options[lead].follower.target_residual_m for lead in (0, 1)
             )
-            new_leader = self.selector.leader_index(self.decision.targets, costs)
+            new_leader = self.selector.leader_index(decision.targets, costs)
             result = options[new_leader]
         else:
-            new_leader = self.selector.leader_index(self.decision.targets)
-            result = self._solve(predicted, q_prev, self.dt_s, new_leader)
+            new_leader = self.selector.leader_index(decision.targets)
+            result = self._solve(predicted, q_prev, dt, new_leader)
         if new_leader != self.leader:
             self.role_switches += 1
             self.events.add(observation.time_s, "info", f"leader role passes to robot{new_leader + 1}")
             self.leader = new_leader
-        solved = {self.leader: result.leader, 1 - self.leader: result.follower}
-        for a, res in solved.items():
+        lead = self.leader
+        solved = (result.leader, result.follower) if lead == 0 else (result.follower, result.leader)
+        for a in (lead, 1 - lead):  # the leader's word first, as the log has always had it
+            res = solved[a]
             if not res.feasible:
                 self.ik_failures += 1
-                role = "leader" if a == self.leader else "follower"
+                role = "leader" if a == lead else "follower"
                 self.events.add(observation.time_s, "warning", f"robot{a + 1} {role} IK infeasible: {res.status}")
         self.ik_time = (result.leader.solve_time_s, result.follower.solve_time_s)
-        self.joints_cmd = (solved[0].q, solved[1].q)
+        q0, q1 = solved[0].q, solved[1].q
+        self.joints_cmd = (q0, q1)
         self._commanded = True
-        return [RobotCommand(velocities[a][0], velocities[a][1], solved[a].q) for a in range(2)]
+        (v0, w0), (v1, w1) = velocities
+        return [RobotCommand(v0, w0, q0), RobotCommand(v1, w1, q1)]
+
+    def _base_velocity(self, a: int, pose: Pose2D, decision: SyncDecision) -> tuple[float, float]:
+        """Robot ``a``'s (v [m/s], omega [rad/s]) toward its target, scaled and limited; zero when stopped."""
+        if decision.stopped[a]:
+            return 0.0, 0.0
+        p = decision.targets[a]
+        base = self.bases[a]
+        v, omega = base.command(pose, self._target_rows[a][p], p)
+        scale = decision.speed_scale[a]
+        v, omega = v * scale, (omega * scale if base.turn_rate_scales_with_speed else omega)
+        return self.drive.limit(v, omega)
 
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The sync policy's decision for the next period, from the bases after this one (Algorithm 1)."""
@@ -196,7 +205,7 @@ class LeaderFollowerController:
     def _solve(self, poses, q_prev, dt_s: float, leader: int) -> LeaderFollowerResult:
         """Algorithm 2 with robot ``leader`` leading, both robots warm-started from their own joints."""
         lead, follow = leader, 1 - leader
-        goals = [self._desired_ee(a, poses[a]) for a in range(2)]
+        goals = (self._desired_ee(0, poses[0]), self._desired_ee(1, poses[1]))
         return self.lf.solve(
             poses[lead], poses[follow], goals[lead], goals[follow], q_prev[lead], q_prev[follow], dt_s,
             self.load_length_m,
@@ -209,4 +218,4 @@ class LeaderFollowerController:
         """
         nominal = pose.to_world(self._nominal_base)
         p = (decision or self.decision).targets[a]
-        return self.curves[a].project(nominal, first=p - 2, last=p).point
+        return self.curves[a].project(nominal, p - 2, p).point
