@@ -25,6 +25,8 @@ from methods.robot_state import Pose2D, RobotCommand
 from methods.sync.leader_selection import LeaderSelection
 from methods.sync.sync_policy import SyncDecision, SyncPolicy
 
+#: The IK solve times of a period without IK [s].
+_NO_IK_TIME = (float("nan"), float("nan"))
 #: Period used to solve the start posture: long enough that the joint-rate box does not bind [s].
 START_PERIOD_S = 1e3
 
@@ -180,18 +182,20 @@ class LeaderFollowerController:
     def observe(self, observation: Observation, first: bool = False) -> None:
         """The sync policy's decision for the next period, from the bases after this one (Algorithm 1)."""
         if not first:
-            self.decision = self.sync.update(np.array([[r.pose.x, r.pose.y] for r in observation.robots]))
+            r0, r1 = observation.robots
+            p0, p1 = r0.pose, r1.pose
+            self.decision = self.sync.update(np.array(((p0.x, p0.y), (p1.x, p1.y))))
         self._commanded = False
 
     def step(self, time_s: float) -> ControllerStep:
         """Targets, stops and leader of the period just commanded (before `observe` moves them on)."""
-        commanded = self._commanded
+        decision = self.decision
+        if not self._commanded:
+            return ControllerStep(self.joints_cmd, _NO_IK_TIME, decision.targets, (False, False), self.leader)
+        stopped = decision.stopped
+        # ControllerStep(joints_cmd, ik_time_s, targets, stopped, leader), positionally (a record a period)
         return ControllerStep(
-            joints_cmd=self.joints_cmd,
-            ik_time_s=self.ik_time if commanded else (float("nan"), float("nan")),
-            targets=self.decision.targets,
-            stopped=(bool(self.decision.stopped[0]), bool(self.decision.stopped[1])) if commanded else (False, False),
-            leader=self.leader,
+            self.joints_cmd, self.ik_time, decision.targets, (bool(stopped[0]), bool(stopped[1])), self.leader
         )
 
     def take_events(self) -> list[ControllerEvent]:

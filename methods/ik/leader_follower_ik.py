@@ -101,4 +101,4 @@ class LeaderFollowerIK:
             q_follower_prev,
             dt_s,
         )
-        return LeaderFollowerResult(leader=leader, follower=follower, leader_ee_world=leader_ee_world)
+        return LeaderFollowerResult(leader, follower, leader_ee_world)

@@ -39,7 +39,7 @@ class StopAndSync:
         """Apply one iteration of Algorithm 1 to the bases' positions (2, 2) [m] after the last period."""
         if self._targets is None:
             raise HarnessError("StopAndSync.update() called before reset()")
-        if self._p >= self._targets.shape[1]:
+        if self._p >= len(self._target_rows):
             return self._decision(advanced=False)
         # np.linalg.norm(targets - base_xy, axis=1)'s arithmetic on floats, robot by robot
         (x0, y0), (x1, y1) = np.asarray(base_xy, dtype=float).tolist()
@@ -61,8 +61,8 @@ class StopAndSync:
         return self._decision(advanced=advanced)
 
     def _decision(self, *, advanced: bool) -> SyncDecision:
-        n_d = self._targets.shape[1] if self._targets is not None else 0
+        n_d = len(self._target_rows) if self._targets is not None else 0
         done = self._p >= n_d
         p = min(self._p, n_d - 1)
         stopped = (True, True) if done else (self._stopped[0], self._stopped[1])
-        return SyncDecision(targets=(p, p), stopped=stopped, done=done, advanced=advanced)
+        return SyncDecision((p, p), stopped, (1.0, 1.0), done, advanced)  # targets, stopped, speed_scale, ...
