@@ -96,32 +96,44 @@ class StepRecord:
 
     def to_row(self) -> dict[str, float | int | bool]:
         """Flatten into one row of the time series (column names carry units)."""
-        row: dict[str, float | int | bool] = {
-            "step": self.step,
-            "time_s": self.time_s,
-            "load_length_m": self.load_length_m,
-            "load_length_error_m": self.load_length_error_m,
-            "ik_time_leader_s": self.ik_time_leader_s,
-            "ik_time_follower_s": self.ik_time_follower_s,
-            "control_time_s": self.control_time_s,
-        }
-        for name, r in zip(ROBOTS, self.robots, strict=True):
-            keys = _robot_columns(name, len(r.joints))
-            values = [
-                r.pose.x, r.pose.y, r.pose.theta, r.pose_true.x, r.pose_true.y, r.pose_true.theta,
+        values: list[float | int | bool] = [
+            self.step, self.time_s, self.load_length_m, self.load_length_error_m, self.ik_time_leader_s,
+            self.ik_time_follower_s, self.control_time_s,
+        ]
+        shape = []
+        for r in self.robots:
+            pose, true = r.pose, r.pose_true
+            # tolist(): the same Python floats as float() of each element, without a call per element
+            joints, joints_cmd = r.joints.tolist(), r.joints_cmd.tolist()
+            (ex, ey, ez), (dx, dy, dz) = r.ee.tolist(), r.ee_desired.tolist()
+            values += (
+                pose.x, pose.y, pose.theta, true.x, true.y, true.theta,
                 r.v_cmd, r.omega_cmd, r.v_measured, r.omega_measured, r.target_index, r.stopped, r.is_leader,
                 r.tracking_error_m,
-            ]
-            # tolist(): the same Python floats as float() of each element, without a call per element
-            for q, q_cmd in zip(r.joints.tolist(), r.joints_cmd.tolist(), strict=True):
-                values += (q, q_cmd)
-            for value, desired in zip(r.ee.tolist(), r.ee_desired.tolist(), strict=True):
-                values += (value, desired)
-            row.update(zip(keys, values, strict=True))
+            )
+            for pair in zip(joints, joints_cmd, strict=True):  # q1, q1_cmd, q2, ...
+                values += pair
+            values += (ex, dx, ey, dy, ez, dz)
             if r.ee_reference is not None:
-                row.update(zip(_reference_columns(name), [*r.ee_reference.tolist(), r.reference_error_m], strict=True))
+                values += (*r.ee_reference.tolist(), r.reference_error_m)
+            shape.append((len(joints), r.ee_reference is not None))
+        row = dict(zip(_row_columns(*shape), values, strict=True))
         row.update(self.signals)
         return row
+
+
+@functools.cache
+def _row_columns(*robots: tuple[int, bool]) -> tuple[str, ...]:
+    """`StepRecord.to_row`'s columns before the signals, for each robot's (joints, whether it has r(t))."""
+    columns = [
+        "step", "time_s", "load_length_m", "load_length_error_m", "ik_time_leader_s", "ik_time_follower_s",
+        "control_time_s",
+    ]
+    for name, (n_joints, referenced) in zip(ROBOTS, robots, strict=True):
+        columns += _robot_columns(name, n_joints)
+        if referenced:
+            columns += _reference_columns(name)
+    return tuple(columns)
 
 
 @functools.cache
