@@ -140,15 +140,17 @@ class Trial:
 
         return build_trajectories(self.config.scenario, self.config.planner, self.settings.seed)
 
-    def base_targets(self, planned: PlannedTrajectories) -> np.ndarray:
+    def base_targets(self, planned: PlannedTrajectories, trajectories: Sequence[Any] | None = None) -> np.ndarray:
         """Base targets (2, n_d, 2) [m]: each end-effector waypoint moved back by the arm's nominal offset.
 
         The arm reaches best a disc centred ``reach.center_base_xy`` ahead of the base, so the base
         aims at the point from which that disc's centre lies on the waypoint, along the path tangent.
+        ``trajectories`` are the two T_a (`desired_trajectories`, drawn here when not given).
         """
         cx, cy = self.reach.center_base_xy
         out = np.empty((2, planned.n_waypoints, 2))
-        trajectories = desired_trajectories(planned, self.settings.reference)
+        if trajectories is None:
+            trajectories = desired_trajectories(planned, self.settings.reference)
         for a in range(2):
             xy = planned.targets_xy(a)
             tangent = trajectories[a].tangents()[:, :2]
@@ -169,16 +171,16 @@ class Trial:
         self, planned: PlannedTrajectories, records: list[StepRecord], sinks: Sequence[TrialSink], progress: bool
     ) -> tuple[str | None, dict[str, Any]]:
         dt = self.settings.dt_s
-        targets = self.base_targets(planned)
+        curves = desired_trajectories(planned, self.settings.reference)  # T_a: polyline or exact curves
+        targets = self.base_targets(planned, curves)
         poses = self.base_start_poses(targets)
         context = BackendContext(
             dt_s=dt, seed=self.settings.seed, arm=self.arm, urdf_path=urdf_path(), limits=self.limits,
             load_length_m=self.load_length_m, obstacles=planned.obstacles, run_dir=self.run_dir,
             desired_paths=_drawn_paths(planned),
         )
-        curves = desired_trajectories(planned, self.settings.reference)  # T_a: polyline or exact curves
         controller = self.parts.controller(planned.waypoints, curves, targets)
-        recorder = _StepRecorder(desired_trajectories(planned, self.settings.reference), self.load_length_m)
+        recorder = _StepRecorder(curves, self.load_length_m)  # the same curves: no answer depends on an earlier one
         n_max = int(math.ceil(self.settings.max_duration_s / dt))
         backend: Backend | None = None
         try:
