@@ -13,6 +13,8 @@ _FLOAT64 = np.dtype(np.float64)
 #: A segment is skipped when its distance's lower bound exceeds the best by this much of the
 #: coordinates' scale: some thousand times the round-off of either figure, so it cannot be nearer.
 _BOUND_MARGIN = 1e-12
+#: Below this scale of the coordinates [m] the margin's squares could leave the normal floats: no skipping.
+_MIN_SCALE = 1e-100
 
 
 class Projection(NamedTuple):
@@ -148,11 +150,12 @@ class Polyline:
         |q - midpoint| minus the longest half segment, exceeds the best distance so far by more
         than round-off: it can neither be nearer nor tie. The others are computed with the
         ordered search's arithmetic; the nearest wins, the lower index on a tie. None where the
-        ordered search must decide: a coordinate or a distance that is not finite.
+        ordered search must decide: a coordinate or a distance that is not finite, or coordinates
+        below `_MIN_SCALE` (the round-off argument needs normal floats).
         """
         qx, qy, qz = q
         scale = abs(qx) + abs(qy) + abs(qz) + self._extent
-        if not scale < math.inf:
+        if not _MIN_SCALE <= scale < math.inf:  # not finite, or so small that squares lose their precision
             return None
         mids = self._mids_3d
         if mids is None:

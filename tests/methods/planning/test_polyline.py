@@ -95,3 +95,18 @@ def test_search_from_the_last_answer_keeps_the_first_of_a_tie_and_skips_nothing_
         assert (fast.segment, fast.fraction, fast.distance) == (ref.segment, ref.fraction, ref.distance)
         assert np.array_equal(fast.point, ref.point)
         seg = fast.segment
+
+
+@pytest.mark.parametrize("scale", [1e-120, 1e-3, 1.0, 1e6])
+def test_skipping_far_segments_holds_at_every_scale(scale):
+    """The round-off margin scales with the coordinates; below 1e-100 m nothing is skipped."""
+    rng = np.random.default_rng(11)
+    w = np.cumsum(rng.normal(scale=0.25, size=(40, 3)), axis=0) * scale
+    line, seg = Polyline(w), 0
+    for k in range(200):
+        q = w[min(k // 6, 38)] + rng.normal(scale=0.3, size=3) * scale
+        fast = line.project(q, seg - 3, seg + 6, axes=3)
+        ref = line._project_arrays(q, max(0, seg - 3), min(seg + 6, line.n_segments - 1), 3)
+        assert (fast.segment, fast.fraction, fast.distance) == (ref.segment, ref.fraction, ref.distance)
+        assert np.array_equal(fast.point, ref.point)
+        seg = fast.segment
