@@ -233,11 +233,13 @@ class Trial:
                 for event in controller.take_events():
                     _event(sinks, None, event.level, event.message, event.time_s)
                 reading = backend.step(commands)
-                records.append(recorder.record(k, reading, commands, controller.step(reading.time_s), control_time))
-                _emit(sinks, records[-1])
+                record = recorder.record(k, reading, commands, controller.step(reading.time_s), control_time)
+                records.append(record)
+                if sinks:
+                    _emit(sinks, record)
                 observed = Observation.of(reading)
                 controller.observe(observed)
-                failure = _check_abort(self, records[-1]) or controller.failure
+                failure = _check_abort(self, record) or controller.failure
                 if failure:
                     break
                 if progress and k % 250 == 0:
