@@ -9,6 +9,13 @@ import numpy as np
 
 from methods.errors import ConfigError
 
+_FLOAT64 = np.dtype(np.float64)
+#: A segment is skipped when its distance's lower bound exceeds the best by this much of the
+#: coordinates' scale: some thousand times the round-off of either figure, so it cannot be nearer.
+_BOUND_MARGIN = 1e-12
+#: Below this scale of the coordinates [m] the margin's squares could leave the normal floats: no skipping.
+_MIN_SCALE = 1e-100
+
 
 class Projection(NamedTuple):
     """The nearest point of a polyline to a query point.
@@ -46,6 +53,11 @@ class Polyline:
         self._start_rows = self._starts.tolist()
         self._delta_rows = self._deltas.tolist()
         self._rows_by_axes: dict[int, list[tuple[float, ...]]] = {}
+        # 3-D searches start at the last 3-D answer and skip what cannot be nearer (`_nearest_3d`)
+        self._mids_3d: list[tuple[float, float, float]] | None = None
+        self._half_3d = 0.0
+        self._extent = float(np.max(np.abs(w))) if w.size else 0.0
+        self._hint_3d = 0
 
     @property
     def n_segments(self) -> int:
@@ -68,7 +80,10 @@ class Polyline:
         n_seg = len(self._delta_rows)
         last = n_seg - 1 if last is None else min(last, n_seg - 1)
         first = max(0, min(first, last))
-        q = np.asarray(query, dtype=float)[:axes].tolist()
+        if type(query) is np.ndarray and query.dtype is _FLOAT64 and query.ndim == 1:
+            q = query.tolist()[:axes]  # the loop's points: the same floats as the conversion below
+        else:
+            q = np.asarray(query, dtype=float)[:axes].tolist()
         if last < 0 or len(q) != axes or axes not in (2, 3) or axes > len(self._delta_rows[0]):
             # a negative ``last`` slices from the end, a short query broadcasts: NumPy's rules decide
             return self._project_arrays(np.asarray(q), first, last, axes)
@@ -78,43 +93,105 @@ class Polyline:
             pairs = zip(self._start_rows, self._delta_rows, strict=True)
             rows = self._rows_by_axes[axes] = [(*a[:axes], *d[:axes], _dot(d, d, axes)) for a, d in pairs]
         # a scalar loop with the vectorised form's arithmetic (`_dot`, the foot clamped to its
-        # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments
+        # segment, the first nearest kept): the same results to the bit, 2-3x faster at 3-10 segments.
+        # A NaN distance can only be np.argmin's answer if it is the first NaN: it is kept and the
+        # search ends; otherwise the first strictly nearer segment replaces the best.
         best, best_t, best_dist = first, 0.0, math.nan
         if axes == 2:
             qx, qy = q
-            for i in range(first, last + 1):
-                ax, ay, dx, dy, ll = rows[i]
+            for i, (ax, ay, dx, dy, ll) in enumerate(rows[first : last + 1], first):
                 t = 0.0
                 if ll > 0.0:
                     t = ((qx - ax) * dx + (qy - ay) * dy) / ll
                     t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)  # np.clip's answer, NaN and -0.0 kept
                 gx, gy = ax + t * dx - qx, ay + t * dy - qy
                 dist = math.sqrt(gx * gx + gy * gy)
-                if i == first or dist < best_dist:
+                if dist < best_dist:
                     best, best_t, best_dist = i, t, dist
-                elif dist != dist:  # NaN: np.argmin's answer is the first one
+                elif i == first or dist != dist:
                     best, best_t, best_dist = i, t, dist
-                if best_dist != best_dist:
-                    break
+                    if dist != dist:
+                        break
         else:
+            found = self._nearest_3d(rows, q, first, last)
+            if found is not None:
+                best, best_t, best_dist = found
+                a, d = self._start_rows[best], self._delta_rows[best]
+                point = np.array([a[0] + best_t * d[0], a[1] + best_t * d[1], a[2] + best_t * d[2]])
+                return Projection(point, best, best_t, best_dist)
             qx, qy, qz = q
-            for i in range(first, last + 1):
-                ax, ay, az, dx, dy, dz, ll = rows[i]
+            for i, (ax, ay, az, dx, dy, dz, ll) in enumerate(rows[first : last + 1], first):
                 t = 0.0
                 if ll > 0.0:
                     t = (((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll
                     t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
                 gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
                 dist = math.sqrt(gx * gx + gy * gy + gz * gz)
-                if i == first or dist < best_dist:
+                if dist < best_dist:
                     best, best_t, best_dist = i, t, dist
-                elif dist != dist:
+                elif i == first or dist != dist:
                     best, best_t, best_dist = i, t, dist
-                if best_dist != best_dist:
-                    break
+                    if dist != dist:
+                        break
         a, d = self._start_rows[best], self._delta_rows[best]
-        point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
+        if len(a) == 3:
+            point = np.array([a[0] + best_t * d[0], a[1] + best_t * d[1], a[2] + best_t * d[2]])
+        else:
+            point = np.array([a[j] + best_t * d[j] for j in range(len(a))])
         return Projection(point, best, best_t, best_dist)
+
+    def _nearest_3d(
+        self, rows: list[tuple[float, ...]], q: list[float], first: int, last: int
+    ) -> tuple[int, float, float] | None:
+        """The ordered 3-D search's (segment, fraction, distance), found from the last answer outwards.
+
+        The segment of the previous 3-D answer is computed first (a point moving along the curve
+        is found there again); any other segment is skipped where a lower bound of its distance,
+        |q - midpoint| minus the longest half segment, exceeds the best distance so far by more
+        than round-off: it can neither be nearer nor tie. The others are computed with the
+        ordered search's arithmetic; the nearest wins, the lower index on a tie. None where the
+        ordered search must decide: a coordinate or a distance that is not finite, or coordinates
+        below `_MIN_SCALE` (the round-off argument needs normal floats).
+        """
+        qx, qy, qz = q
+        scale = abs(qx) + abs(qy) + abs(qz) + self._extent
+        if not _MIN_SCALE <= scale < math.inf:  # not finite, or so small that squares lose their precision
+            return None
+        mids = self._mids_3d
+        if mids is None:
+            mids = self._mids_3d = [(a[0] + 0.5 * d[0], a[1] + 0.5 * d[1], a[2] + 0.5 * d[2])
+                                    for a, d in zip(self._start_rows, self._delta_rows, strict=True)]
+            self._half_3d = 0.5 * math.sqrt(max(r[6] for r in rows))
+        slack = self._half_3d + _BOUND_MARGIN * scale
+        best = start = min(max(self._hint_3d, first), last)
+        best_t, best_dist = self._foot_3d(rows[start], qx, qy, qz)
+        if best_dist != best_dist:
+            return None
+        reach = (best_dist + slack) ** 2
+        for i in range(first, last + 1):
+            mx, my, mz = mids[i]
+            ex, ey, ez = qx - mx, qy - my, qz - mz
+            if ex * ex + ey * ey + ez * ez > reach or i == start:
+                continue
+            t, dist = self._foot_3d(rows[i], qx, qy, qz)
+            if dist < best_dist or (dist == best_dist and i < best):
+                best, best_t, best_dist = i, t, dist
+                reach = (best_dist + slack) ** 2
+            elif dist != dist:
+                return None
+        self._hint_3d = best
+        return best, best_t, best_dist
+
+    @staticmethod
+    def _foot_3d(row: tuple[float, ...], qx: float, qy: float, qz: float) -> tuple[float, float]:
+        """Fraction and distance of the foot of (qx, qy, qz) on one segment's row, the ordered search's arithmetic."""
+        ax, ay, az, dx, dy, dz, ll = row
+        t = 0.0
+        if ll > 0.0:
+            t = (((qx - ax) * dx + (qz - az) * dz) + (qy - ay) * dy) / ll
+            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        gx, gy, gz = ax + t * dx - qx, ay + t * dy - qy, az + t * dz - qz
+        return t, math.sqrt(gx * gx + gy * gy + gz * gz)
 
     def _project_arrays(self, q: np.ndarray, first: int, last: int, axes: int) -> Projection:
         """`project` over arrays, for the inputs whose meaning NumPy's slicing and broadcasting decide."""

@@ -56,3 +56,57 @@ def test_scalar_projection_is_the_vectorised_one_to_the_bit():
             ref = line._project_arrays(q[:axes], lo, min(last, line.n_segments - 1), axes)
             assert np.array_equal(fast.point, ref.point) and fast.segment == ref.segment
             assert fast.fraction == ref.fraction and fast.distance == ref.distance
+
+
+@pytest.mark.parametrize("dims", [2, 3])
+def test_scalar_projection_keeps_numpys_ties_and_nans(dims):
+    """Equal distances keep the first segment, a NaN coordinate gives np.argmin's first NaN, as the array form."""
+    # a zigzag whose every vertex is as far from the axis y = 0.5 as the next: exact ties in x-y
+    w = np.array([[float(i), float(i % 2), 0.1 * i][:dims] for i in range(8)])
+    line = Polyline(w)
+    queries = [np.array([x, 0.5, 0.3][:dims]) for x in (0.5, 1.0, 2.0, 3.5, 6.0)]
+    queries += [np.array([np.nan, 0.5, 0.3][:dims]), np.array([2.0, np.nan, 0.0][:dims])]
+    queries += [np.array([np.inf, 0.5, 0.3][:dims]), np.array([2.0, 0.5, np.nan][:dims])]
+    for q in queries:
+        for axes in range(2, dims + 1):
+            for first, last in ((0, 6), (2, 5), (3, 3)):
+                fast = line.project(q, first, last, axes)
+                ref = line._project_arrays(q[:axes], first, last, axes)
+                assert np.array_equal(fast.point, ref.point, equal_nan=True) and fast.segment == ref.segment
+                assert np.array_equal([fast.fraction, fast.distance], [ref.fraction, ref.distance], equal_nan=True)
+
+
+def test_search_from_the_last_answer_keeps_the_first_of_a_tie_and_skips_nothing_nearer():
+    """The 3-D search starts where the last one ended: a tie with an earlier segment still goes to it."""
+    line = Polyline(np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0]]))
+    assert line.project(np.array([0.9, 0.2, 0.0]), 0, 2, axes=3).segment == 1  # the search now starts at 1
+    tie = line.project(np.array([0.0, 0.5, 0.3]), 0, 2, axes=3)  # mirror images: segments 0 and 1 tie
+    ref = line._project_arrays(np.array([0.0, 0.5, 0.3]), 0, 2, 3)
+    assert tie.segment == ref.segment == 0 and np.array_equal(tie.point, ref.point) and tie.distance == ref.distance
+    # a walk along a long curve, its windows around each answer: every answer the array form's
+    rng = np.random.default_rng(5)
+    w = np.cumsum(rng.normal(scale=0.25, size=(60, 3)), axis=0)
+    line, seg = Polyline(w), 0
+    for k in range(400):
+        q = w[min(k // 7, 58)] + rng.normal(scale=0.2 if k % 5 else 2.0, size=3)
+        fast = line.project(q, seg - 3, seg + 6, axes=3)
+        lo, hi = max(0, seg - 3), min(seg + 6, line.n_segments - 1)
+        ref = line._project_arrays(q, lo, hi, 3)
+        assert (fast.segment, fast.fraction, fast.distance) == (ref.segment, ref.fraction, ref.distance)
+        assert np.array_equal(fast.point, ref.point)
+        seg = fast.segment
+
+
+@pytest.mark.parametrize("scale", [1e-120, 1e-3, 1.0, 1e6])
+def test_skipping_far_segments_holds_at_every_scale(scale):
+    """The round-off margin scales with the coordinates; below 1e-100 m nothing is skipped."""
+    rng = np.random.default_rng(11)
+    w = np.cumsum(rng.normal(scale=0.25, size=(40, 3)), axis=0) * scale
+    line, seg = Polyline(w), 0
+    for k in range(200):
+        q = w[min(k // 6, 38)] + rng.normal(scale=0.3, size=3) * scale
+        fast = line.project(q, seg - 3, seg + 6, axes=3)
+        ref = line._project_arrays(q, max(0, seg - 3), min(seg + 6, line.n_segments - 1), 3)
+        assert (fast.segment, fast.fraction, fast.distance) == (ref.segment, ref.fraction, ref.distance)
+        assert np.array_equal(fast.point, ref.point)
+        seg = fast.segment
