@@ -91,6 +91,8 @@ def check_command_line(argv: Sequence[str], *, reuse_hydra: bool = False) -> lis
                 warning = f"planner={planner} has no effect: scenario {scenario} gives its path"
                 if warning not in warnings:
                     warnings.append(warning)
+        if cl.multirun and base.hydra.sweeper.get("_target_") == BASIC_SWEEPER:
+            composer.checked_sweep(points)  # each point checked: Hydra's validation need not compose them again
     if not cl.multirun and params:
         swept = ", ".join(f"{k}={v}" for k, v in params.items())
         preset = next((o.value() for o in parsed if o.key_or_group == "experiment"), "the preset")

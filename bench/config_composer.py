@@ -86,6 +86,21 @@ class ConfigComposer:
         groups, _ = self._split(overrides)
         return self.compose(groups, with_hydra=True)
 
+    def checked_sweep(self, points: Sequence[Sequence[str]]) -> None:
+        """Tell the run's loader that every point of its basic sweep was composed and checked.
+
+        Each point's keys other than the seed were composed together, and its seed value with
+        other keys (`bench.sweep_points.points_to_check`); the seed's node is the trial schema's
+        integer whatever the choices, so its value composes alike with every one of them. The
+        loader then skips Hydra's validation of these jobs (`ComposeOnceConfigLoader.check_sweep_jobs`).
+        Only the Hydra that runs next (``reuse_hydra``) is told.
+        """
+        if not self.reuse_hydra:
+            return
+        loader = GlobalHydra.instance().hydra.config_loader
+        if isinstance(loader, ComposeOnceConfigLoader):
+            loader.check_sweep_jobs([list(point) for point in points])
+
     def _split(self, overrides: Sequence[str]) -> tuple[list[str], list[str]]:
         """(group choices, value overrides), as Hydra tells them apart: a key that names a config group."""
         groups, values = [], []

@@ -73,21 +73,42 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         self._merged: dict[tuple, _Merged] = {}
         self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
         self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
+        self._checked_jobs: set[tuple[str, ...]] = set()  # sweep jobs the pre-check composed and checked
+        self._validated: set[tuple] = set()  # checked jobs whose validation request composed nothing
+        self._launched: set[tuple] = set()  # checked jobs composed for their launcher: later requests compose
         self._files: dict[tuple, dict[str, Any]] = {}  # per search path: each file as loaded, never handed out
         self._composed: dict[tuple, DictConfig] = {}  # per defaults list: its merged config
         self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
+
+    def check_sweep_jobs(self, points: list[list[str]]) -> None:
+        """Note the sweep jobs (overrides as Hydra's basic sweeper gives them) the pre-check composed and checked.
+
+        Hydra's basic sweeper composes every job to validate its batch before the launcher runs it
+        (`load_sweep_config`): for these jobs that first request composes nothing, and the job is
+        composed where its launcher runs it (a warm launcher's worker, in parallel with the others).
+        """
+        self._checked_jobs.update(tuple(point) for point in points)
 
     def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
         """A sweep job's config; the second request for the same job gets the first one's composition.
 
         Hydra's sweeper composes every job once to validate the batch (and drops the result), then
         the launcher composes it again to run it: the config is handed over once instead (also to
-        a forked worker, which inherits it). A third request composes afresh.
+        a forked worker, which inherits it). A third request composes afresh. For a job the
+        pre-check composed and checked (`check_sweep_jobs`), the first request, the validation's, is
+        answered with ``master_config`` (the basic sweeper drops it) and the launcher's composes.
         """
         key = (id(master_config), tuple(sweep_overrides))
         handed = self._sweep_jobs.pop(key, None)
         if handed is not None:
             return handed
+        if key in self._validated:  # the launcher's request for a checked job: composed here, once
+            self._validated.discard(key)
+            self._launched.add(key)
+            return super().load_sweep_config(master_config, sweep_overrides)
+        if tuple(sweep_overrides) in self._checked_jobs and key not in self._launched:  # the sweeper's validation
+            self._validated.add(key)
+            return master_config
         cfg = super().load_sweep_config(master_config, sweep_overrides)
         self._sweep_jobs[key] = cfg
         return cfg
@@ -97,6 +118,7 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
         state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
         state["_files"], state["_composed"] = {}, {}
+        state["_checked_jobs"], state["_validated"], state["_launched"] = set(), set(), set()  # composed where run
         return state
 
     def _parse_overrides_and_create_caching_repo(

@@ -100,3 +100,39 @@ def test_a_sweep_job_composed_to_validate_is_handed_to_its_launcher_once():
     second = loader.load_sweep_config(master, ["seed=1"])  # the launcher's job
     third = loader.load_sweep_config(master, ["seed=1"])
     assert second is first and third is not first and third.seed == 1 == first.seed
+
+
+def test_a_job_the_pre_check_checked_is_composed_by_its_launcher_only():
+    register_schemas()
+    loader = ComposeOnceConfigLoader(create_config_search_path(str(CONF_DIR)))
+    master = loader.load_configuration("config", ["sim=kinematic", "seed=0,1,2"], RunMode.MULTIRUN)
+    loader.check_sweep_jobs([["seed=1"], ["seed=2"]])
+    assert loader.load_sweep_config(master, ["seed=1"]) is master  # the sweeper's validation: nothing composed
+    job = loader.load_sweep_config(master, ["seed=1"])  # the launcher's (or its forked worker's) request
+    again = loader.load_sweep_config(master, ["seed=1"])
+    assert job is not master and job.seed == 1 and again is not job and again.seed == 1
+    reference = ConfigLoaderImpl(create_config_search_path(str(CONF_DIR)))
+    theirs = reference.load_sweep_config(
+        reference.load_configuration("config", ["sim=kinematic", "seed=0,1,2"], RunMode.MULTIRUN), ["seed=1"])
+    job.hydra.runtime.cwd = theirs.hydra.runtime.cwd
+    assert OmegaConf.to_yaml(job) == OmegaConf.to_yaml(theirs)
+    unchecked = loader.load_sweep_config(master, ["seed=0"])  # not checked: validated by composing, as before
+    assert unchecked is not master and loader.load_sweep_config(master, ["seed=0"]) is unchecked
+    sent = loader.__getstate__()  # what joblib's, submitit's, Ray's workers get: they compose every request
+    assert not sent["_checked_jobs"] and not sent["_validated"] and not sent["_launched"]
+
+
+def test_the_pre_check_tells_the_runs_loader_which_jobs_it_checked():
+    from bench.command_line import CommandLine
+    from bench.config_check import check_command_line
+    from bench.config_composer import ConfigComposer
+
+    argv = ["-m", "method=png,rrt", "seed=range(3)", "sim=kinematic"]
+    with ConfigComposer(CommandLine.parse([])):  # a Hydra with the compose-once loader, as `python -m bench` has
+        loader = GlobalHydra.instance().hydra.config_loader
+        check_command_line(argv, reuse_hydra=True)
+        points = {(f"method={m}", f"seed={s}", "sim=kinematic") for m in ("png", "rrt") for s in range(3)}
+        assert loader._checked_jobs == points
+        loader._checked_jobs.clear()
+        check_command_line(["sim=kinematic", "seed=3"], reuse_hydra=True)  # not a sweep: nothing to skip
+        assert not loader._checked_jobs
