@@ -88,9 +88,9 @@ def run(cfg: DictConfig) -> float | list[float]:
 def _before_workers() -> None:
     """In a warm launcher's process, before it forks its workers: what every job needs, loaded once.
 
-    The trial's modules, the results table's (pandas: the sweep's end needs it here anyway) and the
-    run's provenance (git and package versions, cached) are inherited by each forked worker
-    instead of loaded by each at its first trial (`hydra_plugins.lf_bench_launcher`).
+    The trial's modules, the row writer's and the run's provenance (git and package versions,
+    cached) are inherited by each forked worker instead of loaded by each at its first trial
+    (`hydra_plugins.lf_bench_launcher`). pandas is not among them: no job needs it (`_while_workers`).
     """
     import pyarrow.parquet  # noqa: F401 - the time series' writer
 
@@ -105,7 +105,24 @@ def _before_workers() -> None:
     provenance()
 
 
+def _while_workers() -> None:
+    """In a warm launcher's process, in a thread while its workers run the jobs: the sweep's end's imports.
+
+    The end gathers the rows into ``results.parquet`` and ``results.csv`` and prints the table
+    (`bench.sweep_callback`): pandas and the report's grouping, about 0.3 s that would otherwise
+    follow the last trial.
+    """
+    import pandas.io.formats.csvs  # noqa: F401 - the end's writers
+    import pandas.io.parquet  # noqa: F401
+    import pyarrow.pandas_compat  # noqa: F401
+
+    import bench.report.tables  # noqa: F401 - the end's table
+    import bench.run_dir_row  # noqa: F401 - the end's reading of the rows
+    import bench.sweep_callback  # noqa: F401
+
+
 run.__wrapped__.before_workers = _before_workers  # read by the warm launcher (hydra/launcher=warm)
+run.__wrapped__.while_workers = _while_workers
 
 
 def _check_hardware(cfg: dict) -> int:
@@ -211,5 +228,25 @@ def _run_app(hydra_app: object, args: object) -> None:
                          config_name=config_name, task_function=run.__wrapped__, overrides=overrides)
 
 
+def exit_at_once(status: int = 0) -> None:
+    """End the process as Python's own exit would, without freeing every object first (0.1-0.2 s after a sweep).
+
+    Python's exit runs the atexit handlers (a launcher's workers joined, logging flushed), flushes
+    the standard streams, then tears down every module and object, which nothing here needs. Where
+    a non-daemon thread still runs (Python's exit would wait for it), the exit is Python's own.
+    """
+    import atexit
+    import threading
+
+    others = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
+    if any(t.is_alive() for t in others):
+        sys.exit(status)
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
     main()
+    exit_at_once(0)

@@ -34,12 +34,14 @@ import uuid
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from methods.errors import HarnessError
+
+if TYPE_CHECKING:  # pandas is imported where a table is read or written: a trial appending its row needs none
+    import pandas as pd
 
 __all__ = [
     "CHOICE_GROUPS",
@@ -149,6 +151,8 @@ def load_results(directory: Path) -> pd.DataFrame:
     Raises:
         ResultsError: A results file is truncated or corrupt, or ``directory`` does not exist.
     """
+    import pandas as pd
+
     directory = Path(directory)
     if not directory.is_dir():
         raise ResultsError(directory, "is not a directory")
@@ -238,6 +242,8 @@ def read_json_object(path: Path, what: str) -> dict[str, Any]:
 
 
 def _read_rows(rows_dir: Path) -> pd.DataFrame:
+    import pandas as pd
+
     rows = [read_json_object(path, "row file") for path in sorted(rows_dir.glob("*.json"))]
     return _order_columns(_normalise(pd.DataFrame(rows)))
 
@@ -248,6 +254,8 @@ def read_table_file(path: Path) -> pd.DataFrame:
     Raises:
         ResultsError: The file is truncated, corrupt or not a table.
     """
+    import pandas as pd
+
     path = Path(path)
     try:
         if path.suffix == ".parquet":
@@ -261,6 +269,8 @@ def read_table_file(path: Path) -> pd.DataFrame:
 
 def _normalise(table: pd.DataFrame) -> pd.DataFrame:
     """Give each object column one type Parquet can hold: float, boolean or string."""
+    import pandas as pd
+
     table = table.copy()
     for column in table.columns:
         series = table[column]

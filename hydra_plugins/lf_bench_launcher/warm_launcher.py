@@ -41,7 +41,8 @@ class WarmLauncher(Launcher):
 
     With ``fork``, a task function that has a ``before_workers`` attribute (a callable: the
     imports and caches every job needs) has it called once before the workers start, so that
-    they inherit what it loaded.
+    they inherit what it loaded. A ``while_workers`` attribute (a callable: what this process
+    alone needs, such as the sweep's end's imports) is called in a thread once the workers run.
 
     Raises:
         ValueError: A setting out of range, its key named (``hydra.launcher.n_jobs: ...``).
@@ -106,7 +107,9 @@ class WarmLauncher(Launcher):
                 import cloudpickle
 
                 state = cloudpickle.dumps((self.hydra_context, self.config, self.task_function, Singleton.get_state()))
-            self._pool = worker_pool.WorkerPool(self._workers(jobs), self.start_method, state, self.stop_grace_s)
+            meanwhile = getattr(self.task_function, "while_workers", None)
+            self._pool = worker_pool.WorkerPool(self._workers(jobs), self.start_method, state, self.stop_grace_s,
+                                                meanwhile if callable(meanwhile) else None)
             atexit.register(self._pool.close)  # before multiprocessing's own handler, which would wait for them
         else:
             self._pool.n_workers = max(self._pool.n_workers, self._workers(jobs))

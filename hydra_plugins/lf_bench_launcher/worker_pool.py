@@ -11,9 +11,10 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 import time
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from hydra_plugins.lf_bench_launcher import worker
@@ -47,9 +48,12 @@ class WorkerPool:
         start_method: ``fork``, ``forkserver`` or ``spawn``.
         state: For ``forkserver`` / ``spawn``: the pickled state each worker loads (`worker.serve`).
         grace_s: How long stopped workers may take to end before they are killed [s].
+        meanwhile: Work of this process that no worker needs (the sweep's end: its imports), run
+            in a thread once the first workers run, so that it overlaps their jobs; None for none.
     """
 
-    def __init__(self, n_workers: int, start_method: str, state: bytes | None, grace_s: float) -> None:
+    def __init__(self, n_workers: int, start_method: str, state: bytes | None, grace_s: float,
+                 meanwhile: Callable[[], object] | None = None) -> None:
         import multiprocessing
         import multiprocessing.util  # noqa: F401 - registers its exit handler (joins children) before ours
 
@@ -58,6 +62,8 @@ class WorkerPool:
         self.state = state
         self.grace_s = grace_s
         self.workers: list[_Worker] = []
+        self._meanwhile = meanwhile
+        self._thread: threading.Thread | None = None
 
     def run(self, jobs: Sequence[tuple[int, list[str]]]) -> list[dict[str, Any]]:
         """Run every job; returns their packed results (`worker.pack_return`) in the order of ``jobs``.
@@ -75,6 +81,7 @@ class WorkerPool:
         try:
             for w in self.workers:
                 self._dispatch(w, queue)
+            self._start_meanwhile()
             while any(w.job is not None for w in self.workers):
                 busy = {w.conn: w for w in self.workers if w.job is not None}
                 for conn in wait(list(busy)):
@@ -87,7 +94,20 @@ class WorkerPool:
         except StoppedError:
             self.stop(signal.SIGTERM)
             raise
+        finally:
+            self.settle()
         return [results[idx] for idx, _ in jobs]
+
+    def _start_meanwhile(self) -> None:
+        """Start `meanwhile` in a thread, once (after the first fork: no import runs while a worker forks)."""
+        if self._meanwhile is not None and self._thread is None:
+            self._thread = threading.Thread(target=self._meanwhile, name="warm-launcher-meanwhile", daemon=True)
+            self._thread.start()
+
+    def settle(self) -> None:
+        """Wait for `meanwhile` to end: before a fork, and before this process goes on (its imports done)."""
+        if self._thread is not None and self._thread.is_alive():
+            self._thread.join()
 
     def _collect(self, w: _Worker, queue: deque, results: dict[int, dict[str, Any]]) -> None:
         """Take ``w``'s message (a result, a stop, or EOF: it died) and give it its next job."""
@@ -114,6 +134,7 @@ class WorkerPool:
             w.conn.send(w.job)
 
     def _start(self) -> _Worker:
+        self.settle()  # a fork while another thread imports could leave the child an import lock held
         mine, theirs = self.context.Pipe(duplex=True)
         # a forked worker holds copies of every pipe end open here, its own launcher's end too:
         # it closes them, so that each end's EOF reaches the other side when its owner is gone

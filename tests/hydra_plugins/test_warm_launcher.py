@@ -1,6 +1,8 @@
 """The warm launcher on a tiny Hydra app: results in order, a failing job a result, a dead worker replaced."""
 
 import os
+import threading
+import time
 
 import pytest
 from hydra import compose, initialize_config_dir
@@ -14,6 +16,8 @@ from hydra_plugins.lf_bench_launcher.warm_launcher import WarmLauncher, check_se
 
 #: What `_before_workers` loaded, in the launcher's process (and, forked, in its workers).
 LOADED = []
+#: Where `_while_workers` ran: (process, thread), in the launcher's process only.
+MEANWHILE = []
 
 
 def _task(cfg):
@@ -22,18 +26,25 @@ def _task(cfg):
         os._exit(3)
     if cfg.x == 3:
         raise ValueError("job three fails")
-    return cfg.x * 10, os.getpid(), list(LOADED)
+    return cfg.x * 10, os.getpid(), list(LOADED), list(MEANWHILE)
 
 
 def _before_workers():
     LOADED.append(os.getpid())
 
 
+def _while_workers():
+    time.sleep(0.3)  # longer than the jobs: the launcher waits for it before it returns
+    MEANWHILE.append((os.getpid(), threading.current_thread().name))
+
+
 _task.before_workers = _before_workers
+_task.while_workers = _while_workers
 
 
 @pytest.fixture(params=["fork"])
 def launcher(tmp_path, request):
+    MEANWHILE.clear()
     (tmp_path / "conf").mkdir()
     (tmp_path / "conf" / "config.yaml").write_text("x: 0\n")
     with initialize_config_dir(config_dir=str(tmp_path / "conf"), version_base="1.3"):
@@ -68,7 +79,11 @@ def test_jobs_run_on_two_warm_workers_and_return_in_order(launcher, tmp_path):
         assert LOADED == [os.getpid()] and all(r.return_value[2] == LOADED for r in [*rets, *again])
     else:  # spawned workers inherit nothing: the task loads what it needs itself
         assert not LOADED and all(r.return_value[2] == [] for r in rets)
+    # the launcher's own work, once, in a thread of its process while the workers ran (they never see it)
+    assert MEANWHILE == [(os.getpid(), "warm-launcher-meanwhile")]
+    assert all(r.return_value[3] == [] for r in [*rets, *again])
     LOADED.clear()
+    MEANWHILE.clear()
 
 
 def test_a_failing_job_and_a_dead_worker_are_results_and_the_rest_runs(launcher):

@@ -1,0 +1,42 @@
+"""`bench.__main__.exit_at_once`: Python's exit without the teardown, its handlers and output kept."""
+
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.integration
+
+
+def _python(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+
+
+def test_the_exit_runs_the_atexit_handlers_and_flushes_the_streams():
+    code = (
+        "import atexit, sys\n"
+        "from bench.__main__ import exit_at_once\n"
+        "atexit.register(lambda: print('handler ran', flush=True))\n"
+        "sys.stdout.write('no newline yet')\n"
+        "sys.stderr.write('to stderr')\n"
+        "exit_at_once(0)\n"
+        "print('not reached')\n"
+    )
+    proc = _python(code)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "no newline yethandler ran\n" and proc.stderr == "to stderr"
+
+
+def test_a_running_thread_gets_pythons_own_exit():
+    code = (
+        "import threading, time\n"
+        "from bench.__main__ import exit_at_once\n"
+        "def late():\n"
+        "    time.sleep(0.3)\n"
+        "    print('thread finished', flush=True)\n"
+        "threading.Thread(target=late).start()\n"
+        "exit_at_once(0)\n"
+    )
+    proc = _python(code)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "thread finished\n"
