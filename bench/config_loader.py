@@ -161,6 +161,10 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         key = (config_name, _searchpath_key(parsed), _choices_key(groups))
         # A composition that skipped no missing choice equals the one that may skip them.
         merged = self._merged.get((*key, skip_missing)) or (self._merged.get((*key, False)) if skip_missing else None)
+        if merged is None:  # choosing what a merge has chosen already (method=png, png the default): that merge
+            merged = self._merged_with_same_choices(key, groups, skip_missing)
+            if merged is not None:
+                self._merged[(*key, skip_missing)] = merged
         if merged is None:  # composed in a fresh repository, as Hydra does (its cache holds nodes the merge takes)
             repo = fresh or self._parse_overrides_and_create_caching_repo(config_name, overrides)[1]
             defaults = create_defaults_list(repo=repo, config_name=config_name, overrides_list=parsed,
@@ -180,6 +184,27 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
                     for o in values)
         return self._finish(copy.deepcopy(merged.cfg if again else merged.ready), merged, parsed, values,
                             config_name, again)
+
+    def _merged_with_same_choices(self, key: tuple, groups: list[Override], skip_missing: bool) -> _Merged | None:
+        """A merge whose choices ``groups`` only repeat: the same defaults list, without building it again.
+
+        ``groups`` must hold the other merge's choices, deletions and appends, plus plain choices
+        (``group=option``) that name the option that merge chose already (its known choices).
+        """
+        config_name, searchpath, (chosen, deleted, appended) = key
+        lines = {o.get_key_element(): o for o in groups}
+        for (name, path, (their_chosen, their_deleted, their_appended), skipped), merged in self._merged.items():
+            if (name, path, their_deleted, their_appended) != (config_name, searchpath, deleted, appended):
+                continue
+            if skipped and not skip_missing:  # a merge that skipped missing choices serves only its like
+                continue
+            ours, theirs = dict(chosen), dict(their_chosen)
+            if any(ours.get(group) != line for group, line in theirs.items()):  # each of their choices is ours too
+                continue
+            extra = [group for group in ours if group not in theirs]
+            if all(_repeats(lines[group], merged.known_choices) for group in extra):
+                return merged
+        return None
 
     def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
                 config_name: str | None, again: bool) -> DictConfig:
@@ -247,6 +272,14 @@ def _split(parsed: list[Override], repo: Any) -> tuple[list[Override], list[Over
         is_value = isinstance(override.value(), dict) or not repo.group_exists(override.key_or_group)
         (values if is_value else groups).append(override)
     return groups, values
+
+
+def _repeats(override: Override, known_choices: dict[str, Any]) -> bool:
+    """Whether ``override`` is a plain ``group=option`` choosing what ``known_choices`` holds for its group."""
+    if override.is_delete() or override.is_add() or override.is_force_add() or override.package:
+        return False
+    value = override.value()
+    return isinstance(value, str) and known_choices.get(override.get_key_element()) == value
 
 
 def _choices_key(groups: list[Override]) -> tuple:

@@ -136,3 +136,19 @@ def test_the_pre_check_tells_the_runs_loader_which_jobs_it_checked():
         loader._checked_jobs.clear()
         check_command_line(["sim=kinematic", "seed=3"], reuse_hydra=True)  # not a sweep: nothing to skip
         assert not loader._checked_jobs
+
+
+def test_choosing_what_a_merge_chose_already_builds_no_defaults_list(monkeypatch):
+    import bench.config_loader as config_loader
+
+    built = []
+    real = config_loader.create_defaults_list
+    monkeypatch.setattr(config_loader, "create_defaults_list", lambda **kw: built.append(kw) or real(**kw))
+    register_schemas()
+    loader = ComposeOnceConfigLoader(create_config_search_path(str(CONF_DIR)))
+    loader.load_configuration("config", ["sim=kinematic"], RunMode.RUN)
+    cfg = loader.load_configuration("config", ["method=png", "seed=2", "sim=kinematic"], RunMode.RUN)
+    assert len(built) == 1 and cfg.hydra.runtime.choices.method == "png" and cfg.seed == 2
+    loader.load_configuration("config", ["method=rrt", "sim=kinematic"], RunMode.RUN)  # another choice: its own
+    loader.load_configuration("config", ["method=png"], RunMode.RUN)  # sim=pybullet, the default: not chosen
+    assert len(built) == 3
