@@ -8,6 +8,7 @@ quiet_until_run()  # a Ctrl-C during the imports or the config check: one line, 
 
 import os  # noqa: E402
 import sys  # noqa: E402
+import threading  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import hydra  # noqa: E402
@@ -41,6 +42,7 @@ def run(cfg: DictConfig) -> float | list[float]:
     from bench.run_trial import run_in_directory
     from bench.summary import format_summary
 
+    _EARLY.settle()  # the provenance, looked up while the config was checked
     install_stop_handlers()  # also in a launcher's worker process: SIGINT and SIGTERM stop the trial
     hc = HydraConfig.get()
     if hc.mode == RunMode.MULTIRUN:
@@ -102,6 +104,7 @@ def _before_workers() -> None:
     import methods.control.whole_body_mpc_controller  # noqa: F401
     from bench.provenance import provenance
 
+    _EARLY.settle()
     provenance()
 
 
@@ -123,6 +126,31 @@ def _while_workers() -> None:
 
 run.__wrapped__.before_workers = _before_workers  # read by the warm launcher (hydra/launcher=warm)
 run.__wrapped__.while_workers = _while_workers
+
+
+class _EarlyWork:
+    """The run's provenance (``git`` in two child processes, package versions) looked up in a thread.
+
+    Started before the config check, whose compositions keep this process busy meanwhile; every
+    reader of the provenance in this process waits for it first (`settle`), so it is computed once.
+    """
+
+    def __init__(self) -> None:
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        from bench.provenance import provenance
+
+        self._thread = threading.Thread(target=provenance, name="bench-provenance", daemon=True)
+        self._thread.start()
+
+    def settle(self) -> None:
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join()
+            self._thread = None
+
+
+_EARLY = _EarlyWork()
 
 
 def _check_hardware(cfg: dict) -> int:
@@ -158,6 +186,7 @@ def main() -> None:
         run()
         return
     hydra_app = _main_hydra(args)
+    _EARLY.start()
     try:
         warnings = check_command_line(argv, reuse_hydra=True)
     except ConfigError as exc:
@@ -236,7 +265,6 @@ def exit_at_once(status: int = 0) -> None:
     a non-daemon thread still runs (Python's exit would wait for it), the exit is Python's own.
     """
     import atexit
-    import threading
 
     others = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
     if any(t.is_alive() for t in others):
