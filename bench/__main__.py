@@ -262,12 +262,12 @@ def exit_at_once(status: int = 0) -> None:
 
     Python's exit runs the atexit handlers (a launcher's workers joined, logging flushed), flushes
     the standard streams, then tears down every module and object, which nothing here needs. Where
-    a non-daemon thread still runs (Python's exit would wait for it), the exit is Python's own.
+    another thread still runs (joblib's or Ray's, whose exit hooks Python runs before the atexit
+    handlers), the exit is Python's own.
     """
     import atexit
 
-    others = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
-    if any(t.is_alive() for t in others):
+    if threading.active_count() > 1:
         sys.exit(status)
     atexit._run_exitfuncs()
     sys.stdout.flush()

@@ -12,10 +12,14 @@ def _python(code: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
 
 
-def test_the_exit_runs_the_atexit_handlers_and_flushes_the_streams():
+def test_the_exit_runs_the_atexit_handlers_and_flushes_the_streams_but_frees_nothing():
     code = (
         "import atexit, sys\n"
         "from bench.__main__ import exit_at_once\n"
+        "class Kept:\n"
+        "    def __del__(self):\n"
+        "        print('torn down', flush=True)\n"
+        "kept = Kept()\n"
         "atexit.register(lambda: print('handler ran', flush=True))\n"
         "sys.stdout.write('no newline yet')\n"
         "sys.stderr.write('to stderr')\n"
@@ -27,16 +31,18 @@ def test_the_exit_runs_the_atexit_handlers_and_flushes_the_streams():
     assert proc.stdout == "no newline yethandler ran\n" and proc.stderr == "to stderr"
 
 
-def test_a_running_thread_gets_pythons_own_exit():
+@pytest.mark.parametrize("daemon", [False, True])
+def test_a_running_thread_gets_pythons_own_exit(daemon):
+    """A thread's own exit hooks (joblib's executor, concurrent.futures) run before the atexit handlers."""
     code = (
         "import threading, time\n"
         "from bench.__main__ import exit_at_once\n"
+        "threading._register_atexit(lambda: print('thread hook ran', flush=True))\n"
         "def late():\n"
         "    time.sleep(0.3)\n"
-        "    print('thread finished', flush=True)\n"
-        "threading.Thread(target=late).start()\n"
-        "exit_at_once(0)\n"
+        f"threading.Thread(target=late, daemon={daemon}).start()\n"
+        "exit_at_once(3)\n"
     )
     proc = _python(code)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout == "thread finished\n"
+    assert proc.returncode == 3, proc.stderr
+    assert proc.stdout == "thread hook ran\n"
