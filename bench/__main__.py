@@ -263,11 +263,12 @@ def exit_at_once(status: int = 0) -> None:
     Python's exit runs the atexit handlers (a launcher's workers joined, logging flushed), flushes
     the standard streams, then tears down every module and object, which nothing here needs. Where
     another thread still runs (joblib's or Ray's, whose exit hooks Python runs before the atexit
-    handlers), the exit is Python's own.
+    handlers), or a profiler or tracer watches (``python -m cProfile``, coverage: they write their
+    data after the module returns), the exit is Python's own.
     """
     import atexit
 
-    if threading.active_count() > 1:
+    if threading.active_count() > 1 or sys.getprofile() is not None or sys.gettrace() is not None:
         sys.exit(status)
     atexit._run_exitfuncs()
     sys.stdout.flush()

@@ -46,3 +46,14 @@ def test_a_running_thread_gets_pythons_own_exit(daemon):
     proc = _python(code)
     assert proc.returncode == 3, proc.stderr
     assert proc.stdout == "thread hook ran\n"
+
+
+def test_a_profiled_run_keeps_its_profile(tmp_path):
+    """``python -m cProfile -o FILE`` writes FILE after the module returns: the exit waits for it."""
+    script = tmp_path / "script.py"
+    script.write_text("from bench.__main__ import exit_at_once\nexit_at_once(0)\n")
+    out = tmp_path / "run.prof"
+    proc = subprocess.run([sys.executable, "-m", "cProfile", "-o", str(out), str(script)], capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert out.is_file() and out.stat().st_size > 0
