@@ -42,7 +42,6 @@ def run(cfg: DictConfig) -> float | list[float]:
     from bench.run_trial import run_in_directory
     from bench.summary import format_summary
 
-    _EARLY.settle()  # the provenance, looked up while the config was checked
     install_stop_handlers()  # also in a launcher's worker process: SIGINT and SIGTERM stop the trial
     hc = HydraConfig.get()
     if hc.mode == RunMode.MULTIRUN:
@@ -104,7 +103,6 @@ def _before_workers() -> None:
     import methods.control.whole_body_mpc_controller  # noqa: F401
     from bench.provenance import provenance
 
-    _EARLY.settle()
     provenance()
 
 
@@ -131,8 +129,9 @@ run.__wrapped__.while_workers = _while_workers
 class _EarlyWork:
     """The run's provenance (``git`` in two child processes, package versions) looked up in a thread.
 
-    Started before the config check, whose compositions keep this process busy meanwhile; every
-    reader of the provenance in this process waits for it first (`settle`), so it is computed once.
+    Started before the config check, whose compositions keep this process busy meanwhile, and
+    waited for (`settle`) when the check has passed, before Hydra runs anything: the provenance
+    is then cached, and no thread of ours runs during the run.
     """
 
     def __init__(self) -> None:
@@ -145,7 +144,7 @@ class _EarlyWork:
         self._thread.start()
 
     def settle(self) -> None:
-        if self._thread is not None and self._thread is not threading.current_thread():
+        if self._thread is not None:
             self._thread.join()
             self._thread = None
 
@@ -192,6 +191,7 @@ def main() -> None:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
+    _EARLY.settle()  # before Hydra runs anything: no thread of ours during the run (nor in a pickled task)
     for warning in warnings:
         print(f"warning: {warning}", file=sys.stderr)
     announce_parent()
