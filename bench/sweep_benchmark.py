@@ -6,17 +6,18 @@ sweeps produced the same trials with the same results (parallel trials must not 
 result), times ``python -m bench.report`` on the parallel sweep and prints, with the load average
 beside each sweep::
 
-    capacity    1.14x: 2 CPU burners side by side get that much more CPU than one alone
-    warm          14.5 s   30 trials (2 jobs); trials' own 20.8 s; beyond them 0.137 s a trial; CPU 14.5 s  load 2.32
-    sequential    14.8 s   30 trials; trials' own 10.0 s; beyond them 0.163 s a trial; CPU 14.4 s  load 2.47
-    capacity    1.09x after the sweeps
-    speed-up    1.02x (sequential / warm); 92% of the machine's parallel capacity meanwhile
+    capacity    2.02x: 2 CPU burners side by side get that much more CPU than one alone
+    warm           7.4 s   30 trials (2 jobs); trials' own 8.3 s; beyond them 0.109 s a trial; CPU 12.8 s  load 1.30
+    sequential    13.1 s   30 trials; trials' own 8.2 s; beyond them 0.162 s a trial; CPU 13.1 s  load 1.35
+    capacity    1.86x after the sweeps
+    speed-up    1.76x (sequential / warm); 91% of the machine's parallel capacity meanwhile
     results     identical (timing metrics aside)
-    report         4.8 s   (exit 0)
+    report         6.4 s   (exit 0)
 
-(2 cores shared with other work: a second process got only 1.1x the CPU of one, so no launcher
-could gain more. In the same hour, with the capacity at 1.4-1.9x, the warm sweep took 7.8 s
-against 13.4 s sequential, 1.7x.)
+(2 cores with light other work, load 1-1.3. In the same minutes the code before the sweep's serial
+part was cut (Hydra's validation of checked jobs, pandas before the fork, the interpreter's
+teardown) gave 1.38-1.66x, warm 6.6-9.9 s against 6.3-7.4 s. On cores shared with heavier work
+the capacity drops to 1.1x and so does any launcher's gain.)
 
 The capacity line says how much a second process gains on this machine now: on cores shared
 with other work it can be near 1x, and no launcher gains more than it.
