@@ -8,6 +8,7 @@ quiet_until_run()  # a Ctrl-C during the imports or the config check: one line, 
 
 import os  # noqa: E402
 import sys  # noqa: E402
+import threading  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import hydra  # noqa: E402
@@ -88,9 +89,9 @@ def run(cfg: DictConfig) -> float | list[float]:
 def _before_workers() -> None:
     """In a warm launcher's process, before it forks its workers: what every job needs, loaded once.
 
-    The trial's modules, the results table's (pandas: the sweep's end needs it here anyway) and the
-    run's provenance (git and package versions, cached) are inherited by each forked worker
-    instead of loaded by each at its first trial (`hydra_plugins.lf_bench_launcher`).
+    The trial's modules, the row writer's and the run's provenance (git and package versions,
+    cached) are inherited by each forked worker instead of loaded by each at its first trial
+    (`hydra_plugins.lf_bench_launcher`). pandas is not among them: no job needs it (`_while_workers`).
     """
     import pyarrow.parquet  # noqa: F401 - the time series' writer
 
@@ -105,7 +106,50 @@ def _before_workers() -> None:
     provenance()
 
 
+def _while_workers() -> None:
+    """In a warm launcher's process, in a thread while its workers run the jobs: the sweep's end's imports.
+
+    The end gathers the rows into ``results.parquet`` and ``results.csv`` and prints the table
+    (`bench.sweep_callback`): pandas and the report's grouping, about 0.3 s that would otherwise
+    follow the last trial.
+    """
+    import pandas.io.formats.csvs  # noqa: F401 - the end's writers
+    import pandas.io.parquet  # noqa: F401
+    import pyarrow.pandas_compat  # noqa: F401
+
+    import bench.report.tables  # noqa: F401 - the end's table
+    import bench.run_dir_row  # noqa: F401 - the end's reading of the rows
+    import bench.sweep_callback  # noqa: F401
+
+
 run.__wrapped__.before_workers = _before_workers  # read by the warm launcher (hydra/launcher=warm)
+run.__wrapped__.while_workers = _while_workers
+
+
+class _EarlyWork:
+    """The run's provenance (``git`` in two child processes, package versions) looked up in a thread.
+
+    Started before the config check, whose compositions keep this process busy meanwhile, and
+    waited for (`settle`) when the check has passed, before Hydra runs anything: the provenance
+    is then cached, and no thread of ours runs during the run.
+    """
+
+    def __init__(self) -> None:
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        from bench.provenance import provenance
+
+        self._thread = threading.Thread(target=provenance, name="bench-provenance", daemon=True)
+        self._thread.start()
+
+    def settle(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+
+
+_EARLY = _EarlyWork()
 
 
 def _check_hardware(cfg: dict) -> int:
@@ -141,11 +185,13 @@ def main() -> None:
         run()
         return
     hydra_app = _main_hydra(args)
+    _EARLY.start()
     try:
         warnings = check_command_line(argv, reuse_hydra=True)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
+    _EARLY.settle()  # before Hydra runs anything: no thread of ours during the run (nor in a pickled task)
     for warning in warnings:
         print(f"warning: {warning}", file=sys.stderr)
     announce_parent()
@@ -211,5 +257,25 @@ def _run_app(hydra_app: object, args: object) -> None:
                          config_name=config_name, task_function=run.__wrapped__, overrides=overrides)
 
 
+def exit_at_once(status: int = 0) -> None:
+    """End the process as Python's own exit would, without freeing every object first (0.1-0.2 s after a sweep).
+
+    Python's exit runs the atexit handlers (a launcher's workers joined, logging flushed), flushes
+    the standard streams, then tears down every module and object, which nothing here needs. Where
+    another thread still runs (joblib's or Ray's, whose exit hooks Python runs before the atexit
+    handlers), or a profiler or tracer watches (``python -m cProfile``, coverage: they write their
+    data after the module returns), the exit is Python's own.
+    """
+    import atexit
+
+    if threading.active_count() > 1 or sys.getprofile() is not None or sys.gettrace() is not None:
+        sys.exit(status)
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
     main()
+    exit_at_once(0)

@@ -73,21 +73,42 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         self._merged: dict[tuple, _Merged] = {}
         self._lookups: dict[tuple, Any] = {}  # per search path: Hydra's repository, for group_exists
         self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
+        self._checked_jobs: set[tuple[str, ...]] = set()  # sweep jobs the pre-check composed and checked
+        self._validated: set[tuple] = set()  # checked jobs whose validation request composed nothing
+        self._launched: set[tuple] = set()  # checked jobs composed for their launcher: later requests compose
         self._files: dict[tuple, dict[str, Any]] = {}  # per search path: each file as loaded, never handed out
         self._composed: dict[tuple, DictConfig] = {}  # per defaults list: its merged config
         self.merges = 0  #: how many defaults lists were merged (the expensive step), for tests and benchmarks
+
+    def check_sweep_jobs(self, points: list[list[str]]) -> None:
+        """Note the sweep jobs (overrides as Hydra's basic sweeper gives them) the pre-check composed and checked.
+
+        Hydra's basic sweeper composes every job to validate its batch before the launcher runs it
+        (`load_sweep_config`): for these jobs that first request composes nothing, and the job is
+        composed where its launcher runs it (a warm launcher's worker, in parallel with the others).
+        """
+        self._checked_jobs.update(tuple(point) for point in points)
 
     def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
         """A sweep job's config; the second request for the same job gets the first one's composition.
 
         Hydra's sweeper composes every job once to validate the batch (and drops the result), then
         the launcher composes it again to run it: the config is handed over once instead (also to
-        a forked worker, which inherits it). A third request composes afresh.
+        a forked worker, which inherits it). A third request composes afresh. For a job the
+        pre-check composed and checked (`check_sweep_jobs`), the first request, the validation's, is
+        answered with ``master_config`` (the basic sweeper drops it) and the launcher's composes.
         """
         key = (id(master_config), tuple(sweep_overrides))
         handed = self._sweep_jobs.pop(key, None)
         if handed is not None:
             return handed
+        if key in self._validated:  # the launcher's request for a checked job: composed here, once
+            self._validated.discard(key)
+            self._launched.add(key)
+            return super().load_sweep_config(master_config, sweep_overrides)
+        if tuple(sweep_overrides) in self._checked_jobs and key not in self._launched:  # the sweeper's validation
+            self._validated.add(key)
+            return master_config
         cfg = super().load_sweep_config(master_config, sweep_overrides)
         self._sweep_jobs[key] = cfg
         return cfg
@@ -97,6 +118,7 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         # a pickled loader (joblib, submitit, Ray workers) starts empty: small to send
         state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
         state["_files"], state["_composed"] = {}, {}
+        state["_checked_jobs"], state["_validated"], state["_launched"] = set(), set(), set()  # composed where run
         return state
 
     def _parse_overrides_and_create_caching_repo(
@@ -139,6 +161,10 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         key = (config_name, _searchpath_key(parsed), _choices_key(groups))
         # A composition that skipped no missing choice equals the one that may skip them.
         merged = self._merged.get((*key, skip_missing)) or (self._merged.get((*key, False)) if skip_missing else None)
+        if merged is None:  # choosing what a merge has chosen already (method=png, png the default): that merge
+            merged = self._merged_with_same_choices(key, groups, skip_missing)
+            if merged is not None:
+                self._merged[(*key, skip_missing)] = merged
         if merged is None:  # composed in a fresh repository, as Hydra does (its cache holds nodes the merge takes)
             repo = fresh or self._parse_overrides_and_create_caching_repo(config_name, overrides)[1]
             defaults = create_defaults_list(repo=repo, config_name=config_name, overrides_list=parsed,
@@ -158,6 +184,27 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
                     for o in values)
         return self._finish(copy.deepcopy(merged.cfg if again else merged.ready), merged, parsed, values,
                             config_name, again)
+
+    def _merged_with_same_choices(self, key: tuple, groups: list[Override], skip_missing: bool) -> _Merged | None:
+        """A merge whose choices ``groups`` only repeat: the same defaults list, without building it again.
+
+        ``groups`` must hold the other merge's choices, deletions and appends, plus plain choices
+        (``group=option``) that name the option that merge chose already (its known choices).
+        """
+        config_name, searchpath, (chosen, deleted, appended) = key
+        lines = {o.get_key_element(): o for o in groups}
+        for (name, path, (their_chosen, their_deleted, their_appended), skipped), merged in self._merged.items():
+            if (name, path, their_deleted, their_appended) != (config_name, searchpath, deleted, appended):
+                continue
+            if skipped and not skip_missing:  # a merge that skipped missing choices serves only its like
+                continue
+            ours, theirs = dict(chosen), dict(their_chosen)
+            if any(ours.get(group) != line for group, line in theirs.items()):  # each of their choices is ours too
+                continue
+            extra = [group for group in ours if group not in theirs]
+            if all(_repeats(lines[group], merged.known_choices) for group in extra):
+                return merged
+        return None
 
     def _finish(self, cfg: DictConfig, merged: _Merged, parsed: list[Override], values: list[Override],
                 config_name: str | None, again: bool) -> DictConfig:
@@ -225,6 +272,14 @@ def _split(parsed: list[Override], repo: Any) -> tuple[list[Override], list[Over
         is_value = isinstance(override.value(), dict) or not repo.group_exists(override.key_or_group)
         (values if is_value else groups).append(override)
     return groups, values
+
+
+def _repeats(override: Override, known_choices: dict[str, Any]) -> bool:
+    """Whether ``override`` is a plain ``group=option`` choosing what ``known_choices`` holds for its group."""
+    if override.is_delete() or override.is_add() or override.is_force_add() or override.package:
+        return False
+    value = override.value()
+    return isinstance(value, str) and known_choices.get(override.get_key_element()) == value
 
 
 def _choices_key(groups: list[Override]) -> tuple:
