@@ -75,6 +75,7 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         self._sweep_jobs: dict[tuple, DictConfig] = {}  # composed once, handed over once (load_sweep_config)
         self._checked_jobs: set[tuple[str, ...]] = set()  # sweep jobs the pre-check composed and checked
         self._validated: set[tuple] = set()  # checked jobs whose validation request composed nothing
+        self._noted_pid: int | None = None  # the process that noted the checked jobs
         self._launched: set[tuple] = set()  # checked jobs composed for their launcher: later requests compose
         self._files: dict[tuple, dict[str, Any]] = {}  # per search path: each file as loaded, never handed out
         self._composed: dict[tuple, DictConfig] = {}  # per defaults list: its merged config
@@ -88,6 +89,7 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         composed where its launcher runs it (a warm launcher's worker, in parallel with the others).
         """
         self._checked_jobs.update(tuple(point) for point in points)
+        self._noted_pid = os.getpid()  # the sweeper's process: a forked worker's requests always compose
 
     def load_sweep_config(self, master_config: DictConfig, sweep_overrides: list[str]) -> DictConfig:
         """A sweep job's config; the second request for the same job gets the first one's composition.
@@ -96,19 +98,22 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         the launcher composes it again to run it: the config is handed over once instead (also to
         a forked worker, which inherits it). A third request composes afresh. For a job the
         pre-check composed and checked (`check_sweep_jobs`), the first request, the validation's, is
-        answered with ``master_config`` (the basic sweeper drops it) and the launcher's composes.
+        answered with ``master_config`` (the basic sweeper drops it) and the launcher's composes. That
+        holds only in the process that noted the jobs: a forked worker, which only launches (also the
+        jobs of later batches, with ``hydra.sweeper.max_batch_size``), always composes.
         """
         key = (id(master_config), tuple(sweep_overrides))
         handed = self._sweep_jobs.pop(key, None)
         if handed is not None:
             return handed
-        if key in self._validated:  # the launcher's request for a checked job: composed here, once
-            self._validated.discard(key)
-            self._launched.add(key)
-            return super().load_sweep_config(master_config, sweep_overrides)
-        if tuple(sweep_overrides) in self._checked_jobs and key not in self._launched:  # the sweeper's validation
-            self._validated.add(key)
-            return master_config
+        if os.getpid() == self._noted_pid:  # where the sweeper validates (a worker only ever launches)
+            if key in self._validated:  # the launcher's request for a checked job: composed here, once
+                self._validated.discard(key)
+                self._launched.add(key)
+                return super().load_sweep_config(master_config, sweep_overrides)
+            if tuple(sweep_overrides) in self._checked_jobs and key not in self._launched:  # the validation
+                self._validated.add(key)
+                return master_config
         cfg = super().load_sweep_config(master_config, sweep_overrides)
         self._sweep_jobs[key] = cfg
         return cfg
@@ -119,6 +124,7 @@ class ComposeOnceConfigLoader(ConfigLoaderImpl):
         state["_merged"], state["_lookups"], state["_sweep_jobs"] = {}, {}, {}
         state["_files"], state["_composed"] = {}, {}
         state["_checked_jobs"], state["_validated"], state["_launched"] = set(), set(), set()  # composed where run
+        state["_noted_pid"] = None
         return state
 
     def _parse_overrides_and_create_caching_repo(

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from bench.results_table import load_results
 from bench.sweep_benchmark import compare_tables
@@ -43,6 +44,22 @@ def test_the_warm_launcher_gives_the_basic_launchers_rows(tmp_path):
     for run_dir in warm_dir.glob("[0-9]*_*"):
         assert {"config.yaml", "hydra.yaml", "overrides.yaml"} <= {p.name for p in (run_dir / ".hydra").iterdir()}
     assert json.loads((warm_dir / "sweep_points.json").read_text())["planned"] == 3
+
+
+def test_batches_after_the_workers_fork_run_their_own_configs(tmp_path):
+    """``max_batch_size=1``: a worker forked in the first batch composes every later job's own overrides."""
+    proc, sweep = _sweep(tmp_path, "sweep", *WARM, "hydra.sweeper.max_batch_size=1", "sim=kinematic",
+                         "method=rrt", "seed=0,1,2", "max_duration_s=8")
+    assert proc.returncode == 0, proc.stderr
+    table = load_results(sweep)
+    assert sorted(table["seed"]) == [0, 1, 2]
+    assert table["tracking_error_follower_rms_m"].nunique() == 3  # each job ran its own seed
+    runs = sorted(sweep.glob("[0-9]*_*"))
+    assert len(runs) == 3
+    for run_dir in runs:
+        overrides = yaml.safe_load((run_dir / ".hydra" / "overrides.yaml").read_text())
+        config = yaml.safe_load((run_dir / ".hydra" / "config.yaml").read_text())
+        assert f"seed={config['seed']}" in overrides, (run_dir.name, overrides, config["seed"])
 
 
 def test_a_failed_trial_in_a_worker_is_a_row_and_the_sweep_goes_on(tmp_path):
