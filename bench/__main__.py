@@ -271,8 +271,12 @@ def exit_at_once(status: int = 0) -> None:
     if threading.active_count() > 1 or sys.getprofile() is not None or sys.gettrace() is not None:
         sys.exit(status)
     atexit._run_exitfuncs()
-    sys.stdout.flush()
-    sys.stderr.flush()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, AttributeError, ValueError):  # a closed pipe (| head), no stream, a closed file
+            if stream is sys.stdout:
+                status = status or 120  # what Python's own exit gives when stdout cannot be flushed
     os._exit(status)
 
 

@@ -1,7 +1,7 @@
 """A small chunked MCAP writer: what `bench.mcap_trial_sink` needs, at a fraction of the library's cost per message.
 
 The `mcap` library's `Writer` builds a record object and packs six fields one call each for every
-message (about 8 µs a message here); a trial writes 14 messages a control step. This writer
+message; a trial writes 14 messages a control step. This writer
 appends each message to the open chunk with one `struct` pack, keeps the chunk's message index as
 flat lists and builds every other record once per chunk or once per file. The file it writes is a
 standard MCAP file (https://mcap.dev/spec): header; chunks (zstd or uncompressed), each followed
@@ -59,8 +59,8 @@ class McapChunkWriter:
         self._chunk_size = int(chunk_size)
         self._compression = "" if compression == "none" else compression
         if self._compression:
-            # level 1: the trial log's chunks come out as small as at the default 3 (340 KB for the
-            # default trial), in about half the time
+            # level 1: for the default trial's log, measured once, as small as at the default 3
+            # (340 KB) in about half the time
             self._compress = zstandard.ZstdCompressor(level=1).compress
         self._offset = 0
         self._schemas: list[bytes] = []

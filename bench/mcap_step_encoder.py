@@ -1,7 +1,8 @@
 """The JSON of the messages a trial log writes every control step, formatted straight from the step record.
 
 `bench.mcap_messages` builds each message as a dict, and the JSON encoder then walks every key again:
-over the default trial's 456 steps, 74 ms against 33 ms for this (same run, one core). Here each
+that costs more than this does (`tests/benchmarks/test_bench_mcap_sink.py` times the sink against
+the old way in the same run). Here each
 message is one ``%`` template built once (keys, frame names and constants already encoded) with the
 step's numbers put in by ``repr``, which is what `json` itself writes for a float; a number that
 several messages carry is repr'd once. The bytes are the same as ``json.dumps(dict, separators=(",",
@@ -9,7 +10,7 @@ several messages carry is repr'd once. The bytes are the same as ``json.dumps(di
 (`tests/bench/test_mcap_step_encoder.py` holds the two to each other), and a NaN or infinity where
 the dict has a plain float is a `ValueError`, as it is there; where the dict writes ``null`` for
 one (solve times, signals), so does this. What is left is mostly ``repr`` itself (CPython's dtoa:
-about half the sink's instructions).
+half the sink's instructions in one callgrind run of the default trial).
 
 Messages: the moving ``/tf`` transforms, ``/scene/rod``, ``/commands``, ``/state``, ``/metrics/step``.
 Lengths in [m], angles in [rad], times in [s], stamps in [ns] as ``{sec, nsec}``.

@@ -25,7 +25,8 @@ Log time is the trial's wall-clock start plus trial time (``time_s`` of each rec
 shows the date the trial ran; every message's ``timestamp`` is trial time. The messages themselves
 are built in `bench.mcap_messages`; those of every step (``/tf``, ``/scene/rod``, ``/commands``, ``/state``,
 ``/metrics/step``) are formatted by `bench.mcap_step_encoder` to the same bytes, and the file is
-written by `bench.mcap_chunk_writer` (about a fifth of the `mcap` library writer's cost). Chunks
+written by `bench.mcap_chunk_writer` (one `struct` pack a message, where the `mcap` library's
+`Writer` builds a record object). Chunks
 are small and flushed at least every ``flush_period_s`` of log time or of wall time, whichever comes
 first, so a process killed mid-trial leaves a file from which a streaming reader
 (`bench.trial_log.read_trial_log`) recovers every message but the last ``flush_period_s`` or so.

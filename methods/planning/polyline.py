@@ -15,6 +15,8 @@ _FLOAT64 = np.dtype(np.float64)
 _BOUND_MARGIN = 1e-12
 #: Below this scale of the coordinates [m] the margin's squares could leave the normal floats: no skipping.
 _MIN_SCALE = 1e-100
+#: Above this coordinate scale [m] squares overflow (inf, then NaN in the ordered search): no skipping.
+_MAX_SCALE = 1e150
 
 
 class Projection(NamedTuple):
@@ -151,11 +153,11 @@ class Polyline:
         than round-off: it can neither be nearer nor tie. The others are computed with the
         ordered search's arithmetic; the nearest wins, the lower index on a tie. None where the
         ordered search must decide: a coordinate or a distance that is not finite, or coordinates
-        below `_MIN_SCALE` (the round-off argument needs normal floats).
+        below `_MIN_SCALE` or above `_MAX_SCALE` (the round-off argument needs normal, finite squares).
         """
         qx, qy, qz = q
         scale = abs(qx) + abs(qy) + abs(qz) + self._extent
-        if not _MIN_SCALE <= scale < math.inf:  # not finite, or so small that squares lose their precision
+        if not _MIN_SCALE <= scale < _MAX_SCALE:  # squares would overflow, or be so small they lose precision
             return None
         mids = self._mids_3d
         if mids is None:

@@ -148,7 +148,7 @@ class LeaderSelection:
         """
         if self.mode != "auto":
             if self._turn_cum is None:
-                raise ConfigError("leader", "curvature() called before reset()")
+                raise ConfigError("leader", "leader_index() called before reset()")
             return self._leader
         return self.update(targets, predicted_error_m).leader
 
