@@ -41,6 +41,7 @@ def run(cfg: DictConfig) -> float | list[float]:
     """
     from bench.run_trial import run_in_directory
     from bench.summary import format_summary
+    from methods.stdout_line import print_line
 
     install_stop_handlers()  # also in a launcher's worker process: SIGINT and SIGTERM stop the trial
     hc = HydraConfig.get()
@@ -69,7 +70,7 @@ def run(cfg: DictConfig) -> float | list[float]:
         sync = "" if cfg.method.name == "mpc" else f" / {choices.get('sync')}"  # SLQ MPC has no sync policy
         title = f"{choices.get('method')}{sync} / {choices.get('sim')} on {choices.get('scenario')}"
         leader = None if cfg.method.name == "mpc" else str(cfg.leader)
-        print(format_summary(metrics, f"{title}, seed {cfg.seed}  ->  {run_dir}", leader), flush=True)
+        print_line(format_summary(metrics, f"{title}, seed {cfg.seed}  ->  {run_dir}", leader))  # `| head`: no crash
     if outcome.interrupted:
         stop = f"; safe stop: {metrics['safe_stop']}" if metrics.get("safe_stop") else ""
         print(f"error: trial interrupted ({signal_name(last_stop_signal())}) after {metrics.get('steps', 0)} "

@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import sys
 import time
 from pathlib import Path
 from types import ModuleType
@@ -20,6 +19,7 @@ from methods.ik.ik_solver_base import IKSolverBase
 from methods.ik.ik_tolerances import IKTolerances
 from methods.ik.sqp_python_loop import SqpPythonLoop, SqpSettings
 from methods.kernel_choice import build_problem, path_choice
+from methods.stdout_line import print_line
 
 __all__ = ["PATH_VARIABLE", "ProxsuiteSQP", "kernel_problem", "sqp_path"]
 
@@ -107,7 +107,7 @@ def announce_path(path: str, why: str) -> str:
             f"ik=proxsuite: SQP loop in Python ({why}; same iterates), {_COST['python']}; "
             f"`pip install -e .` {fix} the kernel"
         )
-    print(line, file=sys.stdout, flush=True)
+    print_line(line)
     return line
 
 

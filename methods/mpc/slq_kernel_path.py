@@ -9,12 +9,12 @@ built. The first `SlqMpc` of a process prints one line saying which path runs.
 from __future__ import annotations
 
 import functools
-import sys
 from pathlib import Path
 from types import ModuleType
 
 from methods.errors import ConfigError
 from methods.kernel_choice import build_problem, path_choice
+from methods.stdout_line import print_line
 
 #: The environment variable that chooses the path, and its values.
 PATH_VARIABLE = "LF_SLQ_KERNEL"
@@ -78,5 +78,5 @@ def announce_path(path: str, why: str) -> str:
             f"method=mpc: SLQ iterations in Python ({why}; same iterates), {_COST['python']}; "
             f"`pip install -e .` {fix} the kernel"
         )
-    print(line, file=sys.stdout, flush=True)
+    print_line(line)
     return line
