@@ -7,6 +7,7 @@ Times are integers in [ns]; lengths in [m]; colours are RGBA in [0, 1].
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -41,7 +42,12 @@ def ros_time(ns: int) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-def _num(x: float) -> float | None:
+#: ``json.dumps(message, separators=(",", ":"), allow_nan=False)``, its encoder built once: every message.
+encode_json = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode
+
+
+def finite_or_none(x: float) -> float | None:
+    """``x`` as a float, or None (JSON's null) when it is NaN or infinite."""
     f = float(x)
     return f if math.isfinite(f) else None
 
@@ -53,7 +59,7 @@ def scalar(value: Any) -> float | int | str | bool | None:
     if isinstance(value, int | np.integer):
         return int(value)
     if isinstance(value, float | np.floating):
-        return _num(value)
+        return finite_or_none(value)
     if isinstance(value, np.bool_):
         return bool(value)
     return str(value)
@@ -279,7 +285,7 @@ def state_message(record: StepRecord, stamp: dict[str, int]) -> dict[str, Any]:
     message: dict[str, Any] = {"timestamp": stamp, "step": int(record.step), "time_s": float(record.time_s)}
     for name, r in zip(ROBOTS, record.robots, strict=True):
         message[name] = _robot_state(r)
-    message["signals"] = {str(k): _num(v) for k, v in record.signals.items()}
+    message["signals"] = {str(k): finite_or_none(v) for k, v in record.signals.items()}
     return message
 
 
@@ -298,9 +304,9 @@ def step_metrics_message(record: StepRecord, stamp: dict[str, int]) -> dict[str,
         "tracking_error_robot2_m": r2.tracking_error_m,
         "tracking_error_leader_m": leader.tracking_error_m,
         "tracking_error_follower_m": follower.tracking_error_m,
-        "ik_time_leader_s": _num(record.ik_time_leader_s),
-        "ik_time_follower_s": _num(record.ik_time_follower_s),
-        "control_time_s": _num(record.control_time_s),
+        "ik_time_leader_s": finite_or_none(record.ik_time_leader_s),
+        "ik_time_follower_s": finite_or_none(record.ik_time_follower_s),
+        "control_time_s": finite_or_none(record.control_time_s),
     }
 
 

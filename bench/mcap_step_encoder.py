@@ -18,25 +18,31 @@ Lengths in [m], angles in [rad], times in [s], stamps in [ns] as ``{sec, nsec}``
 
 from __future__ import annotations
 
-import json
 import math
 from typing import NamedTuple
 
 import numpy as np
 
 from bench.arm_link_chain import ArmLinkChain
-from bench.mcap_messages import ROD_DIAMETER_M, ROD_GREEN_M, ROD_RED_M, WORLD_FRAME, z_to_floats
+from bench.mcap_messages import (
+    ROD_DIAMETER_M,
+    ROD_GREEN_M,
+    ROD_RED_M,
+    WORLD_FRAME,
+    encode_json,
+    finite_or_none,
+    z_to_floats,
+)
 from bench.step_record import ROBOTS, StepRecord
 
 __all__ = ["EncodedStep", "StepEncoder", "check_finite"]
 
-_ENCODE = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode  # what json.dumps(...) builds per call
 _F64 = np.dtype(float)
 
 
 def _static(value: object) -> str:
     """``value`` as JSON, made safe to sit inside a ``%`` template."""
-    return _ENCODE(value).replace("%", "%%")
+    return encode_json(value).replace("%", "%%")
 
 
 def check_finite(values: list[float], topic: str) -> None:
@@ -173,7 +179,7 @@ class StepEncoder:
                                       "true" if r.stopped else "false", "true" if r.is_leader else "false")
                  for r, pose, q_text, end, error in zip((r1, r2), robots, q, ends, (e1_r, e2_r), strict=True)]
         signals = record.signals
-        encoded = _ENCODE({str(k): _scalar_float(v) for k, v in signals.items()}) if signals else "{}"
+        encoded = encode_json({str(k): finite_or_none(v) for k, v in signals.items()}) if signals else "{}"
         state = self._state % (stamp, step, time_r, parts[0], parts[1], encoded)
         leader, follower = (e2_r, e1_r) if r2.is_leader and not r1.is_leader else (e1_r, e2_r)
         metrics = self._metrics % (stamp, step, time_r, load, rod_length, load_error, e1_r, e2_r, leader, follower,
@@ -215,8 +221,3 @@ class StepEncoder:
                   float(red), float(1.0 - 0.7 * red)]
         check_finite(values, "/scene/rod")
         return (self._rod % (stamp, *values)).encode()
-
-
-def _scalar_float(value: float) -> float | None:
-    f = float(value)
-    return f if math.isfinite(f) else None

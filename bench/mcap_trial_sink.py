@@ -53,6 +53,7 @@ from bench.mcap_messages import (  # the sink's message builders
     WORLD_FRAME,
     cylinder,
     derived_events,
+    encode_json,
     frame_transform,
     obstacle_entity,
     plain_config,
@@ -97,7 +98,6 @@ _LOGGER_NAME = "bench.trial"
 _CHASSIS_CENTRE, _CHASSIS_SIZE = (-0.064, 0.0, 0.047), (0.266, 0.266, 0.094)
 _WHEEL_Y, _WHEEL_Z, _WHEEL_RADIUS, _WHEEL_WIDTH = 0.144, 0.023, 0.033, 0.018
 _LINK_DIAMETER_M = 0.03
-_ENCODE = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode  # json.dumps(..., same options)
 
 
 class McapTrialSink:
@@ -272,7 +272,7 @@ class McapTrialSink:
         return writer
 
     def _write(self, topic: str, log_ns: int, message: dict[str, Any]) -> None:
-        data = _ENCODE(message).encode()
+        data = encode_json(message).encode()
         # log_ns is trial time; the file's clock is the wall clock
         self._open().add_message(self._channels[topic], self.wall_start_ns + log_ns, data)
         self._wrote(log_ns, 1)
