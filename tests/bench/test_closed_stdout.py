@@ -1,4 +1,4 @@
-"""``python -m bench | head``: a reader that closes stdout early costs the run no traceback and no outputs."""
+"""``python -m bench | head``: a reader that closes stdout early costs no traceback and loses no outputs."""
 
 import json
 import subprocess
