@@ -105,7 +105,7 @@ class ConditionedBackend:
 
     def step(self, commands: Sequence[RobotCommand]) -> StepResult:
         """Queue this period's commands, step the backend with those due, sense the result."""
-        return self._sense(self.inner.step(self._delay.push(commands) if self._delay.steps else commands))
+        return self._sense(self.inner.step(self._delay.push(commands)))
 
     def metrics(self) -> dict[str, Any]:
         """The backend's metrics, the belief's, and the physics draw."""

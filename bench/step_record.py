@@ -136,7 +136,6 @@ def _row_columns(*robots: tuple[int, bool]) -> tuple[str, ...]:
     return tuple(columns)
 
 
-@functools.cache
 def _robot_columns(name: str, n_joints: int) -> tuple[str, ...]:
     """One robot's columns of `StepRecord.to_row` (before the reference's), in their order."""
     scalars = (
@@ -148,7 +147,6 @@ def _robot_columns(name: str, n_joints: int) -> tuple[str, ...]:
     return tuple(f"{name}_{column}" for column in (*scalars, *joints, *ee))
 
 
-@functools.cache
 def _reference_columns(name: str) -> tuple[str, ...]:
     """One robot's reference columns: r(t) per axis, then the distance to it."""
     return (*(f"{name}_ee_reference_{axis}_m" for axis in "xyz"), f"{name}_reference_error_m")

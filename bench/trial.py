@@ -140,17 +140,15 @@ class Trial:
 
         return build_trajectories(self.config.scenario, self.config.planner, self.settings.seed)
 
-    def base_targets(self, planned: PlannedTrajectories, trajectories: Sequence[Any] | None = None) -> np.ndarray:
+    def base_targets(self, planned: PlannedTrajectories, trajectories: Sequence[Any]) -> np.ndarray:
         """Base targets (2, n_d, 2) [m]: each end-effector waypoint moved back by the arm's nominal offset.
 
         The arm reaches best a disc centred ``reach.center_base_xy`` ahead of the base, so the base
         aims at the point from which that disc's centre lies on the waypoint, along the path tangent.
-        ``trajectories`` are the two T_a (`desired_trajectories`, drawn here when not given).
+        ``trajectories`` are the two T_a (`desired_trajectories`).
         """
         cx, cy = self.reach.center_base_xy
         out = np.empty((2, planned.n_waypoints, 2))
-        if trajectories is None:
-            trajectories = desired_trajectories(planned, self.settings.reference)
         for a in range(2):
             xy = planned.targets_xy(a)
             tangent = trajectories[a].tangents()[:, :2]

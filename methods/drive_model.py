@@ -42,7 +42,7 @@ class DriveModel(DriveLimits):
         ``max_angular_radps``. Keeping the ratio keeps the arc's curvature. A rim speed up to
         ``max_linear_mps * (1 + tolerance)`` counts as within.
         """
-        fastest_wheel = abs(v) + abs(omega) * (0.5 * self.wheel_separation_m)  # `rim_speed`, without a call
+        fastest_wheel = self.rim_speed(v, omega)
         factor = 1.0
         if fastest_wheel > self.max_linear_mps * (1.0 + tolerance):
             factor = self.max_linear_mps / fastest_wheel

@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 from typing import TypeVar
 
-__all__ = ["quick_init"]
+__all__ = ["new_tuple", "quick_init"]
 
 T = TypeVar("T")
 
@@ -74,3 +74,8 @@ def quick_init(cls: type[T]) -> type[T]:
     init.__doc__ = cls.__init__.__doc__
     cls.__init__ = init
     return cls
+
+
+#: Builds a NamedTuple from a tuple of its fields in one C call, without the NamedTuple's Python
+#: ``__new__`` (``new_tuple(LinkView, (a, b))``): for the link's messages and views, built every period.
+new_tuple = tuple.__new__

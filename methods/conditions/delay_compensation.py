@@ -10,7 +10,6 @@ so none is penalised for a latency it could have known. ``d = 0`` returns the re
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from collections.abc import Sequence
 
@@ -18,7 +17,7 @@ import numpy as np
 
 from methods.control.trial_controller import Observation, RobotObservation
 from methods.drive_model import mean_rate_limited
-from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult
+from methods.robot_state import Pose2D, RobotCommand, RobotState, StepResult, wrap_angle
 from methods.unicycle import unicycle_arc
 
 
@@ -99,12 +98,7 @@ class DelayCompensation:
                 q0 + min(max(t0 - q0, low[0]), high[0]), q1 + min(max(t1 - q1, low[1]), high[1]),
                 q2 + min(max(t2 - q2, low[2]), high[2]), q3 + min(max(t3 - q3, low[3]), high[3]),
             ]
-        heading = math.remainder(theta, _TWO_PI)  # wrap_angle, inlined
-        return Pose2D(x, y, math.pi if heading == -math.pi else heading), v, w, np.array(q)
-
-
-#: One turn [rad], as `wrap_angle` takes it.
-_TWO_PI = 2.0 * math.pi
+        return Pose2D(x, y, wrap_angle(theta)), v, w, np.array(q)
 
 
 def _velocity_after(

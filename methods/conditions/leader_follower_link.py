@@ -39,13 +39,11 @@ from methods.conditions.condition_settings import ConditionLevels
 from methods.conditions.condition_streams import condition_stream
 from methods.conditions.link_channel import LinkChannel, RadioMedium
 from methods.conditions.link_messages import FollowerStatus, LeaderMessage, leader_ee_ahead
+from methods.quick_init import new_tuple
 from methods.sync.sync_policy import SyncDecision
 
 Payload = TypeVar("Payload")
 
-#: Builds a NamedTuple from a tuple of its fields in one C call (``LinkView(...)`` runs a Python ``__new__``):
-#: the views are built every period.
-_new_tuple = tuple.__new__
 
 
 class LinkView(NamedTuple, Generic[Payload]):
@@ -124,7 +122,7 @@ class LeaderFollowerLink:
         seq = uplink.receive(time_s + self._wait_s)
         n = self.hold_periods
         if seq < 0:
-            return _new_tuple(LinkView, (None, math.inf, n + 1, True))
+            return new_tuple(LinkView, (None, math.inf, n + 1, True))
         if seq != self._status_seq:
             self._status_seq, self._quiet = seq, 0
         else:
@@ -140,24 +138,24 @@ class LeaderFollowerLink:
         stale = quiet > n or lag > n
         periods = (lag if lag > quiet else quiet) if stale else quiet  # max(quiet, lag if stale else 0)
         age = time_s - uplink.newest_sent_s
-        return _new_tuple(LinkView, (status, age if age > 0.0 else 0.0, periods, stale))
+        return new_tuple(LinkView, (status, age if age > 0.0 else 0.0, periods, stale))
 
     # -- the follower's side --------------------------------------------------------------------
     def follower_view(self, time_s: float) -> LinkView[LeaderMessage]:
         """The leader's newest message as the follower holds it when solving at ``time_s`` [s]."""
         downlink = self.downlink
         if downlink.receive(time_s + self._wait_s) < 0:
-            return _new_tuple(LinkView, (None, math.inf, self.hold_periods + 1, True))
+            return new_tuple(LinkView, (None, math.inf, self.hold_periods + 1, True))
         age = time_s - downlink.newest_sent_s
         if age <= 0.0:
-            return _new_tuple(LinkView, (downlink.newest_payload, 0.0, 0, False))
+            return new_tuple(LinkView, (downlink.newest_payload, 0.0, 0, False))
         periods = int(round(age / self.dt_s))
         stale = periods > self.hold_periods
         if age > self.max_age_s:
             self.max_age_s = age
         if periods > 0 and not stale:
             self.predicted_steps += 1
-        return _new_tuple(LinkView, (downlink.newest_payload, age, periods, stale))
+        return new_tuple(LinkView, (downlink.newest_payload, age, periods, stale))
 
     def follower_reports(self, time_s: float, status: FollowerStatus) -> None:
         """The follower's status after the period, sent at ``time_s`` [s] if one is due."""
@@ -243,8 +241,8 @@ def follower_input(view: LinkView[LeaderMessage], leader: int, dt_s: float, hold
     """
     message = view.message
     if message is None or message.leader != leader:
-        return _new_tuple(FollowerInput, (None, None, True, -1 if message is None else message.step))
+        return new_tuple(FollowerInput, (None, None, True, -1 if message is None else message.step))
     # the leader repeats its command through N periods of doubt, then stands
     periods = view.periods
-    ee = message.ee_world if periods <= 0 else leader_ee_ahead(message, min(periods, hold_periods), dt_s)
-    return _new_tuple(FollowerInput, (message.decision, ee, view.stale, message.step))
+    ee = leader_ee_ahead(message, min(periods, hold_periods), dt_s)
+    return new_tuple(FollowerInput, (message.decision, ee, view.stale, message.step))

@@ -101,8 +101,7 @@ class PoseSensor:
             sx, sy, st = self._sigma
             bx, by, bt = bx + sx * n0, by + sy * n1, bt + st * n2
         self._next_normal = j
-        heading = math.remainder(pose.theta + bt, _TWO_PI)  # wrap_angle, inlined
-        sample = self._sample = Pose2D(pose.x + bx, pose.y + by, math.pi if heading == -math.pi else heading)
+        sample = self._sample = Pose2D(pose.x + bx, pose.y + by, wrap_angle(pose.theta + bt))
         self._pose_at_sample = pose
         self._last_sample_s = time_s
         due = self._next_sample_s + self._interval_s
@@ -143,8 +142,6 @@ class PoseSensor:
 _BLOCK = 3 * 256
 #: Decay factors kept by interval: more distinct intervals than this clear the memo.
 _DECAYS_KEPT = 64
-#: One turn [rad], as `wrap_angle` takes it.
-_TWO_PI = 2.0 * math.pi
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:

@@ -16,11 +16,9 @@ import numpy as np
 
 from methods.conditions import FollowerStatus, LeaderMessage, follower_input, hold_decision
 from methods.control.leader_follower_controller import LeaderFollowerController
-from methods.control.trial_controller import Observation, RobotObservation
+from methods.control.trial_controller import Observation
+from methods.quick_init import new_tuple
 from methods.robot_state import RobotCommand
-
-#: Builds a NamedTuple (the link's messages) from a tuple of its fields in one C call, without its Python ``__new__``.
-_new_tuple = tuple.__new__
 
 
 class LinkedLeaderFollowerController(LeaderFollowerController):
@@ -58,7 +56,7 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         r, f = observation.robots[lead_i], observation.robots[follow_i]
         doubt = self._leader_doubt
         if doubt == 0:
-            vel_l = self._base_velocity(lead_i, r, decision)
+            vel_l = self._base_velocity(lead_i, r.pose, decision)
         elif doubt <= link.hold_periods:
             vel_l = self._leader_velocity  # doubt: repeat the last command, as the follower assumes
         else:
@@ -73,7 +71,7 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
             ee_l = self.arm.ee_world(pose_l, q_l)
         self._leader_velocity = vel_l
         v_l, w_l = vel_l
-        link.leader_sends(t, _new_tuple(LeaderMessage, (self._step, lead_i, pose_l, ee_l, v_l, w_l, decision)))
+        link.leader_sends(t, new_tuple(LeaderMessage, (self._step, lead_i, pose_l, ee_l, v_l, w_l, decision)))
         got = follower_input(link.follower_view(t), lead_i, dt, link.hold_periods)
         holding, was_holding = got.holding, self._follower_said[1]
         if holding != was_holding:
@@ -89,7 +87,7 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
             joints_f, follow = self.joints_cmd[follow_i], None  # never heard the leader: stand, arm where it was sent
         else:
             if not holding:
-                v_f, w_f = self._base_velocity(follow_i, f, heard)
+                v_f, w_f = self._base_velocity(follow_i, f.pose, heard)
             pose_f = self.drive.predict(f.pose, (f.v, f.omega), (v_f, w_f), dt, self.drives_ramp)
             goal_f = self._desired_ee(follow_i, pose_f, heard)
             follow = self.lf.follower_solver.solve_follower(
@@ -125,7 +123,7 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
         ack, holding = self._follower_said
         robots = observation.robots
         pose_f = robots[1 - lead_i].pose
-        link.follower_reports(t, _new_tuple(FollowerStatus, (self._step, (pose_f.x, pose_f.y), ack, holding)))
+        link.follower_reports(t, new_tuple(FollowerStatus, (self._step, (pose_f.x, pose_f.y), ack, holding)))
         self._step += 1
         view = link.leader_view(t)
         stale = view.stale
@@ -147,14 +145,3 @@ class LinkedLeaderFollowerController(LeaderFollowerController):
     def metrics(self) -> dict[str, Any]:
         """The leader-follower metrics and the link's own."""
         return super().metrics() | self.link.metrics()
-
-    def _base_velocity(self, a: int, robot: RobotObservation, decision) -> tuple[float, float]:
-        """Robot ``a``'s base command from its observation ``robot`` under ``decision`` (target, stop, speed scale)."""
-        if decision.stopped[a]:
-            return 0.0, 0.0
-        p = decision.targets[a]
-        base = self.bases[a]
-        v, omega = base.command(robot.pose, self.targets[a, p], p)
-        scale = decision.speed_scale[a]
-        v, omega = v * scale, (omega * scale if base.turn_rate_scales_with_speed else omega)
-        return self.drive.limit(v, omega)
