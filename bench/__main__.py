@@ -111,7 +111,7 @@ def _while_workers() -> None:
     """In a warm launcher's process, in a thread while its workers run the jobs: the sweep's end's imports.
 
     The end gathers the rows into ``results.parquet`` and ``results.csv`` and prints the table
-    (`bench.sweep_callback`): pandas and the report's grouping, about 0.3 s that would otherwise
+    (`bench.sweep_callback`): pandas and the report's grouping, which would otherwise
     follow the last trial.
     """
     import pandas.io.formats.csvs  # noqa: F401 - the end's writers
@@ -125,32 +125,6 @@ def _while_workers() -> None:
 
 run.__wrapped__.before_workers = _before_workers  # read by the warm launcher (hydra/launcher=warm)
 run.__wrapped__.while_workers = _while_workers
-
-
-class _EarlyWork:
-    """The run's provenance (``git`` in two child processes, package versions) looked up in a thread.
-
-    Started before the config check, whose compositions keep this process busy meanwhile, and
-    waited for (`settle`) when the check has passed, before Hydra runs anything: the provenance
-    is then cached, and no thread of ours runs during the run.
-    """
-
-    def __init__(self) -> None:
-        self._thread: threading.Thread | None = None
-
-    def start(self) -> None:
-        from bench.provenance import provenance
-
-        self._thread = threading.Thread(target=provenance, name="bench-provenance", daemon=True)
-        self._thread.start()
-
-    def settle(self) -> None:
-        if self._thread is not None:
-            self._thread.join()
-            self._thread = None
-
-
-_EARLY = _EarlyWork()
 
 
 def _check_hardware(cfg: dict) -> int:
@@ -186,13 +160,18 @@ def main() -> None:
         run()
         return
     hydra_app = _main_hydra(args)
-    _EARLY.start()
+    from bench.provenance import provenance
+
+    # the provenance (git in two child processes, package versions) is looked up beside the check's
+    # compositions, and waited for before Hydra runs anything: no thread of ours runs during the run
+    early = threading.Thread(target=provenance, name="bench-provenance", daemon=True)
+    early.start()
     try:
         warnings = check_command_line(argv, reuse_hydra=True)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
-    _EARLY.settle()  # before Hydra runs anything: no thread of ours during the run (nor in a pickled task)
+    early.join()
     for warning in warnings:
         print(f"warning: {warning}", file=sys.stderr)
     announce_parent()
@@ -259,7 +238,7 @@ def _run_app(hydra_app: object, args: object) -> None:
 
 
 def exit_at_once(status: int = 0) -> None:
-    """End the process as Python's own exit would, without freeing every object first (0.1-0.2 s after a sweep).
+    """End the process as Python's own exit would, without freeing every object first (slow after a sweep).
 
     Python's exit runs the atexit handlers (a launcher's workers joined, logging flushed), flushes
     the standard streams, then tears down every module and object, which nothing here needs. Where

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import struct
 import zlib
+from collections.abc import Sequence
 from typing import IO
 
 import zstandard  # the mcap library's own dependency for zstd chunks
@@ -59,8 +60,8 @@ class McapChunkWriter:
         self._chunk_size = int(chunk_size)
         self._compression = "" if compression == "none" else compression
         if self._compression:
-            # level 1: for the default trial's log, measured once, as small as at the default 3
-            # (340 KB) in about half the time
+            # level 1: about as small as the default level 3 for these chunks, and faster
+            # (`tests/benchmarks/test_bench_mcap_sink.py` times the sink)
             self._compress = zstandard.ZstdCompressor(level=1).compress
         self._offset = 0
         self._schemas: list[bytes] = []
@@ -93,17 +94,9 @@ class McapChunkWriter:
 
     def add_message(self, channel_id: int, log_time_ns: int, data: bytes) -> None:
         """Append one message to the open chunk (``publish_time`` = ``log_time_ns`` [ns])."""
-        chunk = self._chunk
-        index = self._index.get(channel_id)
-        if index is None:
-            index = self._index[channel_id] = []
-        index += (log_time_ns, len(chunk))
-        chunk += _MESSAGE_HEAD.pack(_MESSAGE, 22 + len(data), channel_id, 0, log_time_ns, log_time_ns)
-        chunk += data
-        if len(chunk) > self._chunk_size:
-            self._close_chunk()
+        self.add_messages(channel_id, log_time_ns, (data,))
 
-    def add_messages(self, channel_id: int, log_time_ns: int, data: list[bytes]) -> None:
+    def add_messages(self, channel_id: int, log_time_ns: int, data: Sequence[bytes]) -> None:
         """Append several messages of one channel and one log time [ns] (the order kept)."""
         chunk = self._chunk
         index = self._index.get(channel_id)

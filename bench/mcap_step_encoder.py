@@ -9,8 +9,7 @@ several messages carry is repr'd once. The bytes are the same as ``json.dumps(di
 ":"), allow_nan=False)`` of `bench.mcap_messages`'s dict, to the byte
 (`tests/bench/test_mcap_step_encoder.py` holds the two to each other), and a NaN or infinity where
 the dict has a plain float is a `ValueError`, as it is there; where the dict writes ``null`` for
-one (solve times, signals), so does this. What is left is mostly ``repr`` itself (CPython's dtoa:
-half the sink's instructions in one callgrind run of the default trial).
+one (solve times, signals), so does this. What is left is mostly ``repr`` itself (CPython's dtoa).
 
 Messages: the moving ``/tf`` transforms, ``/scene/rod``, ``/commands``, ``/state``, ``/metrics/step``.
 Lengths in [m], angles in [rad], times in [s], stamps in [ns] as ``{sec, nsec}``.

@@ -14,11 +14,7 @@ beside each sweep::
     results     identical (timing metrics aside)
     report         6.4 s   (exit 0)
 
-(2 cores with light other work, load 1-1.3; three rounds gave 1.58-1.76x. In the same minutes the
-code before the sweep's serial part was cut (Hydra's validation of checked jobs, pandas before
-the fork, the interpreter's teardown) gave 1.38-1.66x; run alone, its warm sweep took 7.2-7.4 s
-against 6.1-7.3 s, its sequential one 11.7-13.9 s against 10.9-12.9 s. On cores shared with
-heavier work the capacity drops to 1.1x and so does any launcher's gain.)
+(an example from 2 cores with light other work; the README's Speed section gives the measured ranges.)
 
 The capacity line says how much a second process gains on this machine now: on cores shared
 with other work it can be near 1x, and no launcher gains more than it.

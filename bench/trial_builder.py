@@ -138,7 +138,7 @@ def arm_model(limits: RobotLimits):
 def reach(config: TrialConfig):
     """The arm's reachable disc at the trajectory height (`methods.ik.reach_disc.ReachDisc`); cached.
 
-    The disc (about 10 ms to fit) depends only on the joint limits, the height and the margin, and
+    The disc (a fit, milliseconds) depends only on the joint limits, the height and the margin, and
     is immutable: the check of a sweep's points and each trial's build share one per process.
 
     Raises:

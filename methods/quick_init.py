@@ -1,17 +1,17 @@
 """A faster ``__init__`` for the frozen dataclasses the trial loop builds every period.
 
 A frozen dataclass's generated ``__init__`` stores each field through ``object.__setattr__`` (it
-must get past the class's own ``__setattr__``, which refuses), about 70 ns a field on the
-project's machine; the trial loop builds some twenty such records a period. `quick_init`
-replaces that ``__init__`` with one that stores each field through its slot's own descriptor
+must get past the class's own ``__setattr__``, which refuses); the trial loop builds some twenty
+such records a period. `quick_init` replaces that ``__init__`` with one that stores each field
+through its slot's own descriptor
 (``member_descriptor.__set__``, bound once when the class is decorated): the same parameters,
 defaults and default factories, the same attributes, and the class stays frozen (assignment after
 construction still raises ``FrozenInstanceError``).
 
 The class must have ``slots=True``. Without slots, the faster route was writing ``self.__dict__``,
 and that costs every later read: CPython 3.11 specialises an attribute read on the instance's
-inline values, which asking for ``__dict__`` gives up (three reads 72 ns against 39 ns on a slotted
-class here), and the loop reads these records far more often than it builds them. Only for plain
+inline values, which asking for ``__dict__`` gives up (the README's Architecture section gives the
+measured reads), and the loop reads these records far more often than it builds them. Only for plain
 frozen slotted dataclasses: no ``__post_init__``, no ``InitVar``, no ``init=False`` or ``kw_only`` fields.
 """
 

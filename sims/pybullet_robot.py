@@ -85,7 +85,7 @@ class PybulletRobot:
         self._config = config
         flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_IMPLICIT_CYLINDER
         if not (config.gui or config.render):
-            flags |= p.URDF_IGNORE_VISUAL_SHAPES  # nothing draws them: ~1 ms a robot saved, the physics the same
+            flags |= p.URDF_IGNORE_VISUAL_SHAPES  # nothing draws them; the physics the same
         self.body = p.loadURDF(str(urdf_path), [0.0, 0.0, 0.0], flags=flags, physicsClientId=client)
         joints: dict[str, int] = {}
         links: dict[str, int] = {}

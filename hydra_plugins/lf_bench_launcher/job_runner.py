@@ -14,6 +14,7 @@ job goes through Hydra's ``run_job`` unchanged.
 from __future__ import annotations
 
 import copy
+import functools
 import os
 from pathlib import Path
 from typing import Any
@@ -113,22 +114,18 @@ def config_yaml(cfg: Any) -> str:
     return yaml.dump(container, default_flow_style=False, allow_unicode=True, sort_keys=False, Dumper=dumper)
 
 
-_DUMPER: list[Any] = []
-
-
+@functools.cache
 def _c_dumper() -> Any:
     """The libyaml dumper with OmegaConf's representers (strings that read as bools or numbers are quoted)."""
-    if not _DUMPER:
-        from omegaconf._utils import get_omega_conf_dumper
+    from omegaconf._utils import get_omega_conf_dumper
 
-        base = getattr(yaml, "CDumper", None)
-        dumper = None
-        if base is not None:
-            omega = get_omega_conf_dumper()
-            dumper = type("OmegaConfCDumper", (base,), {})
-            for kind, represent in omega.yaml_representers.items():
-                dumper.add_representer(kind, represent)
-            for kind, represent in omega.yaml_multi_representers.items():
-                dumper.add_multi_representer(kind, represent)
-        _DUMPER.append(dumper)
-    return _DUMPER[0]
+    base = getattr(yaml, "CDumper", None)
+    if base is None:
+        return None
+    omega = get_omega_conf_dumper()
+    dumper = type("OmegaConfCDumper", (base,), {})
+    for kind, represent in omega.yaml_representers.items():
+        dumper.add_representer(kind, represent)
+    for kind, represent in omega.yaml_multi_representers.items():
+        dumper.add_multi_representer(kind, represent)
+    return dumper

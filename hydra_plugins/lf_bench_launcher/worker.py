@@ -163,7 +163,7 @@ def unpack_return(packed: dict[str, Any]) -> JobReturn:
 class PackedJobReturn(JobReturn):
     """A `JobReturn` whose ``cfg`` and ``hydra_cfg`` are built from their plain containers when first read.
 
-    A sweeper reads a job's status and value; building both configs of every job (about 13 ms a
+    A sweeper reads a job's status and value; building both configs of every job (milliseconds a
     job) took CPU in the launcher's process that its workers share on a small machine.
     """
 

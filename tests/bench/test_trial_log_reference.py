@@ -4,9 +4,9 @@ The reference was written at commit bf47136 by `data/make_trial_log_reference.py
 writer, `json.dumps` of the message dicts). Its harness channels hold every input of the sink, so the
 test rebuilds the config, the world and every step record from the file alone, writes them again
 with today's sink and compares each message: topic, schema, order, log time and content. Strings,
-integers, booleans and nulls must be equal; floats too, on this project's machines (the numbers
-computed on the way, the rod's length and the joints' quaternions, go through NumPy's dot and libm,
-so another platform may differ in the last bit: floats are held to 2 ulp).
+integers, booleans and nulls must be equal; floats are held to 2 ulp (the numbers computed on the way,
+the rod's length and the joints' quaternions, go through NumPy's dot and libm, so another platform may
+differ in the last bit; on this project's machines they come out equal).
 """
 
 import json
