@@ -1,12 +1,11 @@
 """The JSON of the messages a trial log writes every control step, formatted straight from the step record.
 
-`bench.mcap_messages` builds each message as a dict, and the JSON encoder then walks every key again:
-that costs more than this does (`tests/benchmarks/test_bench_mcap_sink.py` times the sink against
-the old way in the same run). Here each
-message is one ``%`` template built once (keys, frame names and constants already encoded) with the
+Building each message as a dict (as `tests/bench/mcap_reference_messages.py` still does) and having
+the JSON encoder walk every key again costs more than this does (`tests/benchmarks/test_bench_mcap_sink.py`
+times the sink against the old way in the same run). Here each message is one ``%`` template built once (keys, frame names and constants already encoded) with the
 step's numbers put in by ``repr``, which is what `json` itself writes for a float; a number that
 several messages carry is repr'd once. The bytes are the same as ``json.dumps(dict, separators=(",",
-":"), allow_nan=False)`` of `bench.mcap_messages`'s dict, to the byte
+":"), allow_nan=False)`` of the reference dict, to the byte
 (`tests/bench/test_mcap_step_encoder.py` holds the two to each other), and a NaN or infinity where
 the dict has a plain float is a `ValueError`, as it is there; where the dict writes ``null`` for
 one (solve times, signals), so does this. What is left is mostly ``repr`` itself (CPython's dtoa).

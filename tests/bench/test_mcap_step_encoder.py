@@ -1,4 +1,4 @@
-"""The per-step templates against their reference: json.dumps of `bench.mcap_messages`'s dicts, to the byte."""
+"""The per-step templates against their reference: json.dumps of `mcap_reference_messages`'s dicts, to the byte."""
 
 import dataclasses
 import json
@@ -10,22 +10,20 @@ import numpy as np
 import pytest
 
 from bench.arm_link_chain import ArmLinkChain, ChainJoint, urdf_chain
-from bench.mcap_messages import (
-    commands_message,
-    moving_transforms,
-    rod_entity,
-    ros_time,
-    scene_update,
-    state_message,
-    step_metrics_message,
-    to_ns,
-)
+from bench.mcap_messages import ros_time, scene_update, to_ns
 from bench.mcap_step_encoder import StepEncoder, check_finite
 from bench.step_record import RobotStepRecord, StepRecord
 from methods.robot_state import Pose2D
 
-if str(Path(__file__).parent) not in sys.path:  # the synthetic-trial helper sits next to this file
+if str(Path(__file__).parent) not in sys.path:  # the synthetic-trial and reference helpers sit next to this file
     sys.path.insert(0, str(Path(__file__).parent))
+from mcap_reference_messages import (  # noqa: E402
+    commands_message,
+    moving_transforms,
+    rod_entity,
+    state_message,
+    step_metrics_message,
+)
 from synthetic_trials import simulate  # noqa: E402
 
 CHAIN = ArmLinkChain()

@@ -8,7 +8,9 @@ Nothing about time is asserted: the test holds only that both write the same per
 
 import json
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
@@ -17,18 +19,20 @@ from omegaconf import OmegaConf
 
 from bench.arm_link_chain import ArmLinkChain
 from bench.config_check import compose_config
-from bench.mcap_messages import (
+from bench.mcap_messages import ros_time, scene_update, to_ns
+from bench.mcap_trial_sink import McapTrialSink
+from bench.trial import Trial
+
+_BENCH_TESTS = str(Path(__file__).resolve().parents[1] / "bench")
+if _BENCH_TESTS not in sys.path:  # the reference message builders sit in tests/bench
+    sys.path.insert(0, _BENCH_TESTS)
+from mcap_reference_messages import (  # noqa: E402
     commands_message,
     moving_transforms,
     rod_entity,
-    ros_time,
-    scene_update,
     state_message,
     step_metrics_message,
-    to_ns,
 )
-from bench.mcap_trial_sink import McapTrialSink
-from bench.trial import Trial
 
 STEP_TOPICS = ("/tf", "/scene/rod", "/commands", "/state", "/metrics/step")
 
