@@ -2,7 +2,8 @@
 
 Building each message as a dict (as `tests/bench/mcap_reference_messages.py` still does) and having
 the JSON encoder walk every key again costs more than this does (`tests/benchmarks/test_bench_mcap_sink.py`
-times the sink against the old way in the same run). Here each message is one ``%`` template built once (keys, frame names and constants already encoded) with the
+times the sink against the old way in the same run). Here each message is one ``%`` template built
+once (keys, frame names and constants already encoded) with the
 step's numbers put in by ``repr``, which is what `json` itself writes for a float; a number that
 several messages carry is repr'd once. The bytes are the same as ``json.dumps(dict, separators=(",",
 ":"), allow_nan=False)`` of the reference dict, to the byte
